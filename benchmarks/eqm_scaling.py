@@ -1,0 +1,109 @@
+"""EqM(s, K) on layered synthetic systems: the memoised reference engine beside
+the naive transcription of the formulas (tests/naive_eqm.py), in one run.
+
+    python benchmarks/eqm_scaling.py                 # the README's table
+    python benchmarks/eqm_scaling.py --states 1000 --horizons 1 2 3 --actions 5
+
+A layered system has ``layers`` layers of equal width; every state has
+``branching`` free-run successors in the next layer (the last layer is a dead
+end); each action scheme is applicable in about half of the states, with one
+or two results in the same layer; Des takes values k/100.  EqM is timed from
+a state of the first layer with a fresh engine (no warm cache); the naive
+transcription is skipped where its estimated time exceeds ``--naive-budget``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import random
+import statistics
+import sys
+import time
+from fractions import Fraction
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
+
+from naive_eqm import NaiveEqM  # noqa: E402
+from proactive_logic.eqm import ReferenceEngine, choose  # noqa: E402
+from proactive_logic.model import ExplicitState, ExplicitSystem  # noqa: E402
+from proactive_logic.eqm import Opportunity  # noqa: E402
+
+
+def layered_system(states: int, branching: int, actions: int, layers: int, seed: int = 0) -> ExplicitSystem:
+    rng = random.Random(seed)
+    width = max(1, states // layers)
+    names = [[f"l{i}_{j}" for j in range(width)] for i in range(layers)]
+    des_values = [Fraction(k, 100) for k in range(101)]
+    table = {
+        n: ExplicitState(n, frozenset((n,)), rng.choice(des_values)) for layer in names for n in layer
+    }
+    free_run = {}
+    for i in range(layers - 1):
+        for n in names[i]:
+            free_run[n] = frozenset(rng.sample(names[i + 1], min(branching, width)))
+    action_map = {}
+    for a in range(actions):
+        mapping = {}
+        for layer in names:
+            for n in layer:
+                if rng.random() < 0.5:
+                    mapping[n] = frozenset(rng.sample(layer, min(rng.randint(1, 2), width)))
+        action_map[f"a{a:02d}"] = mapping
+    return ExplicitSystem(table, free_run, action_map, horizon=0)
+
+
+def time_memoised(system: ExplicitSystem, state: str, horizon: int, repeat: int) -> tuple[float, object]:
+    times, result = [], None
+    for _ in range(repeat):
+        start = time.perf_counter()
+        result = ReferenceEngine(system).evaluate(state, horizon)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), result
+
+
+def time_naive(system: ExplicitSystem, state: str, horizon: int) -> tuple[float, object]:
+    start = time.perf_counter()
+    naive = NaiveEqM(system)
+    values = naive.all_opps(state, horizon)
+    opportunities = [Opportunity(i, a, state, k, d, Fraction(0)) for (i, a, k), d in values.items() if d > 0]
+    chosen = choose(opportunities)
+    eq = 1 - max(values.values(), default=Fraction(0))
+    return time.perf_counter() - start, (eq, chosen)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--states", type=int, nargs="+", default=[1_000, 10_000, 100_000])
+    parser.add_argument("--branching", type=int, default=3)
+    parser.add_argument("--actions", type=int, default=20)
+    parser.add_argument("--layers", type=int, default=10)
+    parser.add_argument("--horizons", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6])
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--naive-budget", type=float, default=120.0, help="seconds the naive run may take, estimated")
+    args = parser.parse_args()
+
+    print(f"branching {args.branching}, {args.actions} action schemes, {args.layers} layers; times are medians of {args.repeat} (naive: 1 run)")
+    print(f"{'states':>8} {'K':>2} {'|F^K(s)|':>9} {'memoised s':>11} {'naive s':>10} {'naive/memo':>11}")
+    for n in args.states:
+        system = layered_system(n, args.branching, args.actions, args.layers)
+        start_state = next(iter(system.states))
+        last_naive = None
+        for k in args.horizons:
+            memo_t, ev = time_memoised(system, start_state, k, args.repeat)
+            size = len(ReferenceEngine(system).future(start_state, k))
+            naive_cell, ratio_cell = "skipped", ""
+            estimate = None if last_naive is None else last_naive * args.branching * 4
+            if estimate is None or estimate < args.naive_budget:
+                naive_t, (eq, chosen) = time_naive(system, start_state, k)
+                assert eq == ev.eq and (chosen is None) == (ev.chosen is None)
+                assert chosen is None or chosen.degree == ev.chosen.degree
+                last_naive = naive_t
+                naive_cell, ratio_cell = f"{naive_t:10.3f}", f"{naive_t / memo_t:10.1f}x"
+            print(f"{n:>8} {k:>2} {size:>9} {memo_t:>11.4f} {naive_cell:>10} {ratio_cell:>11}", flush=True)
+
+
+if __name__ == "__main__":
+    main()

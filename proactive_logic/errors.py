@@ -1,0 +1,78 @@
+"""One root exception, documented exit codes.
+
+Every error a user can cause is a :class:`ProactiveError`; the command prints
+``str(error)`` on one line and exits with ``error.exit_code``.  The exit codes
+are a contract (like Fast Downward's ``returncodes.py``):
+
+====  ===========================================================
+code  meaning
+====  ===========================================================
+0     success
+1     a check answered "no" (a mismatch, a violated property)
+2     bad input: a malformed or inconsistent file, an unknown name,
+      a value out of range, a wrong command line
+3     a planner or solver failed (crashed, unsupported feature)
+4     a planner or solver ran out of time
+70    internal error (a bug in proactive-logic)
+130   interrupted by the user
+====  ===========================================================
+"""
+
+from __future__ import annotations
+
+from enum import IntEnum
+
+
+class ExitCode(IntEnum):
+    OK = 0
+    NEGATIVE = 1
+    BAD_INPUT = 2
+    SOLVER_FAILURE = 3
+    TIMEOUT = 4
+    INTERNAL = 70
+    INTERRUPTED = 130
+
+
+class ProactiveError(Exception):
+    """Root of every error proactive-logic raises on purpose."""
+
+    exit_code: ExitCode = ExitCode.INTERNAL
+
+
+class ModelError(ProactiveError, ValueError):
+    """An inconsistent model, found without knowing which file it came from.
+
+    ``place`` names where (a state, an action, a key path), ``problem`` says what.
+    Readers catch it and re-raise an :class:`InputError` naming their file.
+    """
+
+    exit_code = ExitCode.BAD_INPUT
+
+    def __init__(self, place: str, problem: str) -> None:
+        super().__init__(place, problem)
+        self.place = place
+        self.problem = problem
+
+    def __str__(self) -> str:
+        return f"{self.place}: {self.problem}" if self.place else self.problem
+
+
+class InputError(ProactiveError, ValueError):
+    """Bad user input: names the file, the place in it and the problem."""
+
+    exit_code = ExitCode.BAD_INPUT
+
+    def __init__(self, file: str | None, place: str | None, problem: str) -> None:
+        super().__init__(file, place, problem)
+        self.file = file
+        self.place = place
+        self.problem = problem
+
+    def __str__(self) -> str:
+        parts = [p for p in (self.file, self.place) if p]
+        return ": ".join([*parts, self.problem])
+
+    @classmethod
+    def from_model(cls, file: str | None, error: ModelError, prefix: str = "") -> "InputError":
+        place = ".".join(p for p in (prefix, error.place) if p)
+        return cls(file, place or None, error.problem)

@@ -1,0 +1,148 @@
+"""The explicit-system JSON format, ``proactive-logic/explicit-system@1``::
+
+    {"format": "proactive-logic/explicit-system@1",
+     "states":   {"s0": {"atoms": ["breakfast"], "des": "1"},
+                  "s1": {"atoms": ["dishes_dirty"], "des": "0.6"}},
+     "free_run": {"s0": ["s1"]},
+     "actions":  {"clean": {"s1": ["s0"]}},
+     "horizon":  2}
+
+``des`` is a decimal or ``p/q`` string, or a JSON number read exactly from its
+text; a state missing from ``free_run`` has no successor; an action is
+applicable exactly in the states its map lists; ``atoms`` may be empty;
+``horizon`` (K) is optional and defaults to 0.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from ..errors import InputError, ModelError
+from ..exact import format_degree, parse_degree
+from ..model import ExplicitState, ExplicitSystem
+from .files import read_text, write_atomically
+
+FORMAT = "proactive-logic/explicit-system@1"
+_KEYS = {"format", "states", "free_run", "actions", "horizon"}
+
+
+class _Number(str):
+    """The text of a JSON number, kept so that it is read exactly."""
+
+
+def _loads(text: str, file: str) -> Any:
+    try:
+        return json.loads(text, parse_float=_Number, parse_int=_Number, parse_constant=_reject_constant)
+    except json.JSONDecodeError as error:
+        raise InputError(file, f"line {error.lineno} column {error.colno}", f"malformed JSON: {error.msg}") from None
+    except ValueError as error:
+        raise InputError(file, None, str(error)) from None
+
+
+def _reject_constant(name: str) -> None:
+    raise ValueError(f"malformed JSON: {name} is not a number")
+
+
+def _object(value: Any, file: str, place: str) -> dict:
+    if not isinstance(value, dict):
+        raise InputError(file, place, f"expected an object, got {_kind(value)}")
+    return value
+
+
+def _list(value: Any, file: str, place: str) -> list:
+    if not isinstance(value, list):
+        raise InputError(file, place, f"expected a list, got {_kind(value)}")
+    return value
+
+
+def _string(value: Any, file: str, place: str) -> str:
+    if isinstance(value, _Number) or not isinstance(value, str):
+        raise InputError(file, place, f"expected a string, got {_kind(value)}")
+    return value
+
+
+def _kind(value: Any) -> str:
+    if isinstance(value, _Number):
+        return f"the number {value}"
+    return {dict: "an object", list: "a list", str: "a string", bool: "a boolean", type(None): "null"}.get(
+        type(value), type(value).__name__
+    )
+
+
+def parse_explicit_system(text: str, file: str = "<json>") -> ExplicitSystem:
+    data = _object(_loads(text, file), file, "top level")
+    unknown = sorted(set(data) - _KEYS)
+    if unknown:
+        raise InputError(file, unknown[0], f"unknown key (expected one of {', '.join(sorted(_KEYS))})")
+    if data.get("format") != FORMAT:
+        raise InputError(file, "format", f"expected {FORMAT!r}, got {data.get('format')!r}")
+    states: dict[str, ExplicitState] = {}
+    for name, body in _object(data.get("states"), file, "states").items():
+        place = f"states.{name}"
+        body = _object(body, file, place)
+        extra = sorted(set(body) - {"atoms", "des"})
+        if extra:
+            raise InputError(file, f"{place}.{extra[0]}", "unknown key (expected atoms, des)")
+        if "des" not in body:
+            raise InputError(file, place, "missing des")
+        atoms = [_string(a, file, f"{place}.atoms[{i}]") for i, a in enumerate(_list(body.get("atoms", []), file, f"{place}.atoms"))]
+        raw = body["des"]
+        if isinstance(raw, (dict, list)) or raw is None or isinstance(raw, bool):
+            raise InputError(file, f"{place}.des", f"expected a number, got {_kind(raw)}")
+        try:
+            des = parse_degree(str(raw))
+        except ValueError as error:
+            raise InputError(file, f"{place}.des", str(error)) from None
+        states[name] = ExplicitState(name, frozenset(atoms), des)
+    free_run = {
+        source: frozenset(_names(targets, file, f"free_run.{source}"))
+        for source, targets in _object(data.get("free_run", {}), file, "free_run").items()
+    }
+    actions = {}
+    for action, mapping in _object(data.get("actions", {}), file, "actions").items():
+        actions[action] = {
+            source: frozenset(_names(targets, file, f"actions.{action}.{source}"))
+            for source, targets in _object(mapping, file, f"actions.{action}").items()
+        }
+    horizon_raw = data.get("horizon", _Number("0"))
+    if not isinstance(horizon_raw, _Number) or not horizon_raw.lstrip("-").isdigit():
+        raise InputError(file, "horizon", f"expected a whole number, got {_kind(horizon_raw)}")
+    horizon = int(horizon_raw)
+    if horizon < 0:
+        raise InputError(file, "horizon", f"must be >= 0, got {horizon}")
+    try:
+        return ExplicitSystem(states, free_run, actions, horizon)
+    except ModelError as error:
+        raise InputError.from_model(file, error) from None
+
+
+def _names(targets: Any, file: str, place: str) -> list[str]:
+    return [_string(t, file, f"{place}[{i}]") for i, t in enumerate(_list(targets, file, place))]
+
+
+def read_explicit_system(path: Path | str) -> ExplicitSystem:
+    return parse_explicit_system(read_text(path), str(path))
+
+
+def explicit_system_to_dict(system: ExplicitSystem) -> dict:
+    return {
+        "format": FORMAT,
+        "states": {
+            name: {"atoms": sorted(state.atoms), "des": format_degree(state.des)}
+            for name, state in system.states.items()
+        },
+        "free_run": {s: sorted(t) for s, t in system.free_run.items() if t},
+        "actions": {a: {s: sorted(t) for s, t in m.items()} for a, m in system.action_map.items()},
+        "horizon": system.horizon,
+    }
+
+
+def dumps_explicit_system(system: ExplicitSystem) -> str:
+    return json.dumps(explicit_system_to_dict(system), indent=1) + "\n"
+
+
+def write_explicit_system(system: ExplicitSystem, path: Path | str) -> None:
+    write_atomically(path, dumps_explicit_system(system))
+

@@ -1,0 +1,1 @@
+"""Scenario directories: PDDL plus a scenario file, compiled to a system."""

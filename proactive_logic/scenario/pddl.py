@@ -1,0 +1,192 @@
+"""PDDL domains and problems, read with unified-planning's ``PDDLReader``.
+
+What a scenario takes from PDDL: the typed objects, the predicates (which
+atoms exist), the initial state, and the actions with their parameters,
+preconditions and effects, grounded here over the objects.  Supported:
+STRIPS with typing, negative and disjunctive preconditions, equality,
+``imply`` and conditional effects over Boolean predicates.  Anything else is
+an error naming the file and the action.
+"""
+
+from __future__ import annotations
+
+import itertools
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+from ..errors import InputError
+from .atoms import ground_text, split_atom
+
+StateTest = Callable[[frozenset[str]], bool]
+
+
+@dataclass(frozen=True)
+class GroundAction:
+    """One ground PDDL action: ``name(args)``, its precondition and effects."""
+
+    action: str
+    args: tuple[str, ...]
+    precondition: StateTest
+    add: tuple[tuple[StateTest, str], ...]
+    delete: tuple[tuple[StateTest, str], ...]
+
+    @property
+    def name(self) -> str:
+        return ground_text(self.action, self.args)
+
+    def applicable(self, atoms: frozenset[str]) -> bool:
+        return self.precondition(atoms)
+
+    def apply(self, atoms: frozenset[str]) -> frozenset[str]:
+        deletes = {a for test, a in self.delete if test(atoms)}
+        adds = {a for test, a in self.add if test(atoms)}
+        return (atoms - deletes) | adds
+
+
+def _always(_: frozenset[str]) -> bool:
+    return True
+
+
+def _location(message: str) -> str | None:
+    match = re.search(r"line:? *(\d+),? *col:? *(\d+)", message)
+    return f"line {match.group(1)} column {match.group(2)}" if match else None
+
+
+class PddlModel:
+    """A parsed domain and problem."""
+
+    def __init__(self, domain: Path, problem: Path) -> None:
+        self.domain_file = str(domain)
+        self.problem_file = str(problem)
+        for path in (domain, problem):
+            if not Path(path).is_file():
+                raise InputError(str(path), None, "no such file")
+        from unified_planning.io import PDDLReader  # imported here: a second of start-up
+
+        self.problem = self._parse(PDDLReader, domain, problem)
+        self.predicates: dict[str, tuple[str, ...]] = {}
+        for fluent in self.problem.fluents:
+            if not fluent.type.is_bool_type():
+                raise InputError(self.domain_file, f"predicate {fluent.name}", "only Boolean predicates are supported")
+            self.predicates[fluent.name] = tuple(str(p.type) for p in fluent.signature)
+        self.objects: dict[str, str] = {o.name: str(o.type) for o in self.problem.all_objects}
+        self._by_type: dict[str, tuple[str, ...]] = {}
+        self.initial_atoms = frozenset(
+            self._atom_of(fluent_exp, {})
+            for fluent_exp, value in self.problem.explicit_initial_values.items()
+            if value.is_true()
+        )
+        self.actions = {a.name: a for a in self.problem.actions}
+        self._grounded: dict[str, tuple[GroundAction, ...]] = {}
+
+    def _parse(self, reader_cls, domain: Path, problem: Path):
+        try:
+            reader_cls().parse_problem(str(domain))
+        except Exception as error:  # the reader raises many kinds; report them as input errors
+            raise self._error(self.domain_file, error) from None
+        try:
+            return reader_cls().parse_problem(str(domain), str(problem))
+        except Exception as error:
+            raise self._error(self.problem_file, error) from None
+
+    @staticmethod
+    def _error(file: str, error: Exception) -> InputError:
+        message = " ".join(str(error).split()) or type(error).__name__
+        return InputError(file, _location(message), f"cannot read PDDL: {message}")
+
+    # -- names ------------------------------------------------------------------
+    def objects_of(self, type_name: str) -> tuple[str, ...]:
+        found = self._by_type.get(type_name)
+        if found is None:
+            up_type = self.problem.user_type(type_name)
+            found = self._by_type[type_name] = tuple(o.name for o in self.problem.objects(up_type))
+        return found
+
+    def check_atom(self, atom: str, variables_ok: bool = False) -> str | None:
+        """``None`` if ``atom`` is a well-typed atom of this domain, else the problem."""
+        try:
+            predicate, args = split_atom(atom)
+        except ValueError as error:
+            return str(error)
+        if predicate not in self.predicates:
+            return f"unknown predicate {predicate!r} (the domain has {', '.join(sorted(self.predicates))})"
+        signature = self.predicates[predicate]
+        if len(args) != len(signature):
+            return f"{predicate} takes {len(signature)} argument(s), got {len(args)}"
+        for arg, type_name in zip(args, signature):
+            if arg.startswith("?") and variables_ok:
+                continue
+            if arg not in self.objects:
+                return f"unknown object {arg!r} in {atom}"
+            if arg not in self.objects_of(type_name):
+                return f"{arg!r} is not of type {type_name} in {atom}"
+        return None
+
+    def _atom_of(self, fluent_exp, binding: dict) -> str:
+        args = tuple(self._object_of(a, binding) for a in fluent_exp.args)
+        return ground_text(fluent_exp.fluent().name, args)
+
+    @staticmethod
+    def _object_of(node, binding: dict) -> str:
+        if node.is_parameter_exp():
+            return binding[node.parameter().name]
+        if node.is_object_exp():
+            return node.object().name
+        raise ValueError(f"unsupported argument {node}")
+
+    # -- grounding --------------------------------------------------------------
+    def ground(self, action_name: str) -> tuple[GroundAction, ...]:
+        """Every ground instance of a PDDL action, in object order."""
+        found = self._grounded.get(action_name)
+        if found is not None:
+            return found
+        action = self.actions[action_name]
+        params = list(action.parameters)
+        domains = [self.objects_of(str(p.type)) for p in params]
+        instances = []
+        for values in itertools.product(*domains):
+            binding = {p.name: v for p, v in zip(params, values)}
+            try:
+                pre = self._compile_all(action.preconditions, binding)
+                add, delete = [], []
+                for effect in action.effects:
+                    if not effect.value.is_bool_constant():
+                        raise ValueError(f"unsupported effect {effect}")
+                    test = self._compile(effect.condition, binding) if effect.is_conditional() else _always
+                    target = add if effect.value.is_true() else delete
+                    target.append((test, self._atom_of(effect.fluent, binding)))
+            except (ValueError, KeyError) as error:
+                raise InputError(self.domain_file, f"action {action_name}", f"unsupported PDDL: {error}") from None
+            instances.append(GroundAction(action_name, tuple(values), pre, tuple(add), tuple(delete)))
+        found = self._grounded[action_name] = tuple(instances)
+        return found
+
+    def _compile_all(self, nodes, binding: dict) -> StateTest:
+        tests = [self._compile(n, binding) for n in nodes]
+        if not tests:
+            return _always
+        return lambda atoms: all(t(atoms) for t in tests)
+
+    def _compile(self, node, binding: dict) -> StateTest:
+        if node.is_fluent_exp():
+            atom = self._atom_of(node, binding)
+            return lambda atoms: atom in atoms
+        if node.is_bool_constant():
+            value = node.is_true()
+            return lambda atoms: value
+        if node.is_not():
+            inner = self._compile(node.arg(0), binding)
+            return lambda atoms: not inner(atoms)
+        if node.is_and() or node.is_or():
+            parts = [self._compile(a, binding) for a in node.args]
+            combine = all if node.is_and() else any
+            return lambda atoms: combine(p(atoms) for p in parts)
+        if node.is_implies():
+            left, right = (self._compile(a, binding) for a in node.args)
+            return lambda atoms: (not left(atoms)) or right(atoms)
+        if node.is_equals():
+            left, right = (self._object_of(a, binding) for a in node.args)
+            return lambda atoms: left == right
+        raise ValueError(f"unsupported expression {node}")

@@ -1,0 +1,225 @@
+"""A scenario as a :class:`~proactive_logic.model.DynamicSystem`.
+
+States are frozen sets of ground atoms, computed on demand from the rules, so
+that a state the robot changed evolves like any other:
+
+Free-run step from ``s``
+    Every rule whose ``at`` admits the time of ``s`` fires once per way its
+    condition holds in ``s``.  A successor picks one branch of every firing
+    rule and applies all picked effects together (deletes first, then adds);
+    with a clock, the clock atom advances by one.  A state at the clock's end
+    has no successor; without a clock, a state where no rule fires has none.
+Action scheme ``a(args)`` in ``s``
+    Applicable when the PDDL precondition holds; its results are the states
+    its outcomes (default: the PDDL effect) produce from ``s``, at the same
+    time step.
+Des(s)
+    The table value of a named state, else the rules combined as the
+    scenario says (``first``, ``min`` or ``product``), else the default.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Iterable
+
+from ..errors import ModelError
+from ..model import ActionName, Atoms, DynamicSystem, ExplicitState, ExplicitSystem
+from .pddl import GroundAction
+from .spec import Scenario
+
+
+@dataclass(frozen=True)
+class GroundScheme:
+    name: ActionName
+    scheme: str
+    pddl: GroundAction
+    outcomes: tuple[tuple[frozenset[str], frozenset[str]], ...] | None
+
+    def results(self, atoms: Atoms) -> frozenset[Atoms] | None:
+        if not self.pddl.applicable(atoms):
+            return None
+        if self.outcomes is None:
+            return frozenset((self.pddl.apply(atoms),))
+        return frozenset((atoms - delete) | add for add, delete in self.outcomes)
+
+
+class ScenarioSystem:
+    """The lazily evaluated system of a :class:`Scenario` (see the module text)."""
+
+    def __init__(self, scenario: Scenario) -> None:
+        self.scenario = scenario
+        self._succ: dict[Atoms, frozenset[Atoms]] = {}
+        self._des: dict[Atoms, Fraction] = {}
+        self._names = {atoms: name for name, atoms in scenario.states.items()}
+        schemes: dict[ActionName, GroundScheme] = {}
+        for spec in scenario.schemes:
+            for ground in scenario.pddl.ground(spec.action):
+                name = spec.name if not ground.args else f"{spec.name}({','.join(ground.args)})"
+                outcomes = None
+                if spec.outcomes is not None:
+                    params = scenario.pddl.actions[spec.action].parameters
+                    binding = {"?" + p.name: v for p, v in zip(params, ground.args)}
+                    outcomes = tuple(effect.ground(binding) for effect in spec.outcomes)
+                schemes[name] = GroundScheme(name, spec.name, ground, outcomes)
+        self._schemes = dict(sorted(schemes.items()))
+        self._actions = tuple(self._schemes)
+
+    # DynamicSystem ------------------------------------------------------------
+    @property
+    def actions(self) -> tuple[ActionName, ...]:
+        return self._actions
+
+    def scheme_of(self, action: ActionName) -> GroundScheme:
+        return self._schemes[action]
+
+    def successors(self, state: Atoms) -> frozenset[Atoms]:
+        found = self._succ.get(state)
+        if found is None:
+            found = self._succ[state] = self._free_run_step(state)
+        return found
+
+    def _free_run_step(self, state: Atoms) -> frozenset[Atoms]:
+        clock = self.scenario.clock
+        time = None
+        if clock is not None:
+            time = clock.time_of(state)
+            if time >= clock.end:
+                return frozenset()
+        firings: list[list[tuple[frozenset[str], frozenset[str]]]] = []
+        for rule in self.scenario.free_run:
+            if rule.at is not None and time not in rule.at:
+                continue
+            seen = set()
+            for binding in rule.condition.bindings(state):
+                key = tuple(sorted(binding.items()))
+                if key in seen:
+                    continue
+                seen.add(key)
+                firings.append([effect.ground(binding) for effect in rule.branches])
+        if clock is None and not firings:
+            return frozenset()
+        successors = set()
+        for choice in itertools.product(*firings):
+            adds = frozenset().union(*(a for a, _ in choice))
+            deletes = frozenset().union(*(d for _, d in choice))
+            nxt = (state - deletes) | adds
+            if clock is not None:
+                nxt = (nxt - {clock.atom_at(time)}) | {clock.atom_at(time + 1)}
+            successors.add(frozenset(nxt))
+        return frozenset(successors)
+
+    def results(self, action: ActionName, state: Atoms) -> frozenset[Atoms] | None:
+        return self._schemes[action].results(state)
+
+    def des(self, state: Atoms) -> Fraction:
+        found = self._des.get(state)
+        if found is None:
+            found = self._des[state] = self._desirability(state)
+        return found
+
+    def des_denominator(self) -> int:
+        """Every Des value is a rule, table or default value (``first``, ``min``) or
+        a product of distinct rule values (``product``)."""
+        d = self.scenario.desirability
+        dens = [d.default.denominator, *(v.denominator for v in d.table.values())]
+        rule_dens = [r.value.denominator for r in d.rules]
+        if d.combine == "product":
+            return math.lcm(*dens, math.prod(rule_dens))
+        return math.lcm(*dens, *rule_dens)
+
+    def _desirability(self, state: Atoms) -> Fraction:
+        d = self.scenario.desirability
+        name = self._names.get(state)
+        if name is not None and name in d.table:
+            return d.table[name]
+        matches = (rule.value for rule in d.rules if rule.condition.holds(state))
+        if d.combine == "first":
+            return next(matches, d.default)
+        values = list(matches)
+        if not values:
+            return d.default
+        if d.combine == "min":
+            return min(values)
+        product = Fraction(1)
+        for v in values:
+            product *= v
+        return product
+
+    def atoms(self, state: Atoms) -> Atoms:
+        return state
+
+    def label(self, state: Atoms) -> str:
+        name = self._names.get(state)
+        return name if name is not None else "{" + ", ".join(sorted(state)) + "}"
+
+    def name_of(self, state: Atoms) -> str | None:
+        return self._names.get(state)
+
+    def state_named(self, name: str) -> Atoms:
+        if name not in self.scenario.states:
+            raise ModelError("--state", f"unknown state {name!r} (named states: {', '.join(self.scenario.states)})")
+        return self.scenario.states[name]
+
+
+def explicit_slice(
+    system: DynamicSystem, roots: Iterable, horizon: int, names: dict | None = None
+) -> ExplicitSystem:
+    """The part of ``system`` that EqM needs at ``roots`` with look-ahead ``horizon``.
+
+    Contains ``F^k(r)`` and ``F^k(a(r))`` for ``k <= horizon``, and ``a(s')``
+    for every ``s'`` in those ``F^k(r)``; free-run edges are listed from the
+    states less than ``horizon`` steps out, action edges from ``F^k(r)``.  EqM
+    at a root with a look-ahead up to ``horizon`` gives the same values on the
+    slice as on ``system``; other states may be cut short.  States are named
+    by ``names`` (atoms -> name) where given, else ``q1, q2, ...`` in the
+    order of their sorted atoms.
+    """
+    names = dict(names or {})
+    roots = list(dict.fromkeys(roots))
+    free_edges: dict = {}
+    action_edges: dict = {a: {} for a in system.actions}
+    states: set = set(roots)
+
+    def walk(starts: Iterable, with_actions: bool) -> None:
+        layer = set(starts)
+        for depth in range(horizon + 1):
+            nxt = set()
+            for s in layer:
+                states.add(s)
+                if with_actions:
+                    for a in system.actions:
+                        res = system.results(a, s)
+                        if res is not None:
+                            action_edges[a][s] = res
+                            states.update(res)
+                if depth < horizon and s not in free_edges:
+                    free_edges[s] = system.successors(s)
+                    nxt.update(free_edges[s])
+                elif depth < horizon:
+                    nxt.update(free_edges[s])
+            layer = nxt
+
+    walk(roots, with_actions=True)
+    walk({x for a in system.actions for r in roots for x in (system.results(a, r) or ())}, with_actions=False)
+
+    taken = set(names.values())
+    counter = 0
+    unnamed = sorted((s for s in states if s not in names), key=lambda s: sorted(system.atoms(s)))
+    for s in unnamed:
+        counter += 1
+        while f"q{counter}" in taken:
+            counter += 1
+        names[s] = f"q{counter}"
+    ordered = sorted(states, key=lambda s: (s not in roots, names[s]))
+    return ExplicitSystem(
+        states={names[s]: ExplicitState(names[s], frozenset(system.atoms(s)), system.des(s)) for s in ordered},
+        free_run={names[s]: frozenset(names[t] for t in succ) for s, succ in free_edges.items() if succ},
+        action_map={
+            a: {names[s]: frozenset(names[t] for t in res) for s, res in m.items()} for a, m in action_edges.items()
+        },
+        horizon=horizon,
+    )

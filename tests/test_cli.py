@@ -1,0 +1,86 @@
+"""The command's JSON contracts."""
+
+import json
+import shlex
+from fractions import Fraction
+
+from conftest import HIKING
+from proactive_logic.cli import EXAMPLES, main
+from proactive_logic.io.explicit_json import read_explicit_system
+
+
+def run_json(capsys, argv):
+    assert main(argv) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_opps_json_contract(capsys):
+    out = run_json(capsys, ["opps", str(HIKING), "--state", "s2.0", "--json"])
+    assert set(out) == {"state", "horizon", "engine", "eq", "opportunities", "chosen"}
+    assert out["state"] == "s2.0" and out["horizon"] == 2 and out["engine"] == "reference"
+    assert out["eq"] == "0"
+    assert out["chosen"] == {"type": 5, "action": "warn", "k": 2, "degree": "1"}
+    for o in out["opportunities"]:
+        assert set(o) == {"type", "action", "k", "degree"}
+        assert isinstance(o["type"], int) and " " not in o["action"]
+        assert Fraction(o["degree"]) > 0
+
+
+def test_opps_all_states_and_horizon(capsys):
+    out = run_json(capsys, ["opps", str(HIKING), "--all-states", "--horizon", "1", "--json"])
+    assert [s["state"] for s in out["states"]][:3] == ["s0", "s1.0", "s1.1"]
+    assert all(s["horizon"] == 1 for s in out["states"])
+    s20 = next(s for s in out["states"] if s["state"] == "s2.0")
+    assert s20["chosen"] is None and s20["eq"] == "1"  # the hail is 2 steps away
+
+
+def test_run_json_contract(capsys):
+    out = run_json(capsys, ["run", "--json"])
+    assert set(out) == {"scenario", "mode", "steps"}
+    for step in out["steps"]:
+        assert set(step) == {"label", "atoms", "des", "eq", "opportunities", "chosen"}
+        assert set(step["chosen"]) == {"source", "type", "action", "k", "degree"}
+
+
+def test_export_then_opps_on_the_file(tmp_path, capsys):
+    path = tmp_path / "hiking.json"
+    assert main(["export", str(HIKING), "-o", str(path)]) == 0
+    capsys.readouterr()
+    system = read_explicit_system(path)
+    assert {"s0", "s1.0", "s2.0", "s3.0", "s4.0", "s4.1"} <= set(system.states)
+    for state in ("s0", "s1.0", "s2.0", "s3.0"):
+        a = run_json(capsys, ["opps", str(HIKING), "--state", state, "--json"])
+        b = run_json(capsys, ["opps", str(path), "--state", state, "--json"])
+        assert a == b
+
+
+def test_explicit_example_from_the_issue(tmp_path, capsys):
+    path = tmp_path / "s.json"
+    path.write_text(
+        '{"format": "proactive-logic/explicit-system@1",'
+        ' "states": {"s0": {"atoms": ["breakfast"], "des": "1"}, "s1": {"atoms": ["dishes_dirty"], "des": "0.6"}},'
+        ' "free_run": {"s0": ["s1"]}, "actions": {"clean": {"s1": ["s0"]}}, "horizon": 2}'
+    )
+    out = run_json(capsys, ["opps", str(path), "--state", "s0", "--json"])
+    assert out["opportunities"] == [{"type": 3, "action": "clean", "k": 1, "degree": "0.4"},
+                                    {"type": 4, "action": "clean", "k": 1, "degree": "0.4"}]
+    assert out["eq"] == "0.6" and out["chosen"]["type"] == 3
+
+
+def test_help_of_every_subcommand(capsys):
+    for command in EXAMPLES:
+        assert main([command, "--help"]) == 0
+        out = capsys.readouterr().out
+        assert all(example in out for example in EXAMPLES[command])
+
+
+def test_every_help_example_runs(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "examples").symlink_to(HIKING.parent)
+    for examples in EXAMPLES.values():
+        for example in examples:
+            argv = shlex.split(example)
+            assert argv[0] == "proactive"
+            assert main(argv[1:]) == 0, example
+    capsys.readouterr()
+    assert (tmp_path / "hiking.json").is_file()
