@@ -48,6 +48,7 @@ JSON_CASES = {
     "unknown-key": (GOOD_JSON.replace('"horizon"', '"horizn"'), ["horizn", "unknown key"]),
     "atoms-not-strings": (GOOD_JSON.replace('["b"]', "[1]"), ["states.s1.atoms[0]", "expected a string"]),
     "nan": (GOOD_JSON.replace('"0.6"', "NaN"), ["NaN"]),
+    "duplicate-key": (GOOD_JSON.replace('"horizon": 2', '"horizon": 2, "horizon": 3'), ["duplicate key 'horizon'"]),
 }
 
 

@@ -34,11 +34,22 @@ class _Number(str):
 
 def _loads(text: str, file: str) -> Any:
     try:
-        return json.loads(text, parse_float=_Number, parse_int=_Number, parse_constant=_reject_constant)
+        return json.loads(
+            text, parse_float=_Number, parse_int=_Number, parse_constant=_reject_constant, object_pairs_hook=_no_duplicates
+        )
     except json.JSONDecodeError as error:
         raise InputError(file, f"line {error.lineno} column {error.colno}", f"malformed JSON: {error.msg}") from None
     except ValueError as error:
         raise InputError(file, None, str(error)) from None
+
+
+def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict:
+    result: dict = {}
+    for key, value in pairs:
+        if key in result:
+            raise ValueError(f"duplicate key {key!r}")
+        result[key] = value
+    return result
 
 
 def _reject_constant(name: str) -> None:
