@@ -117,17 +117,23 @@ class ReferenceEngine:
         return succ
 
     def future(self, state: StateKey, k: int) -> frozenset:
-        """``F^k(s)``, memoised (``F^k(s)`` is the successors of ``F^(k-1)(s)``)."""
+        """``F^k(s)``, memoised: ``F^k(s)`` is the successors of ``F^(k-1)(s)``,
+        computed upwards from the largest ``j <= k`` already known (no recursion)."""
         if k == 0:
             return frozenset((state,))
-        key = (state, k)
-        found = self._futures.get(key)
-        if found is None:
+        found = self._futures.get((state, k))
+        if found is not None:
+            return found
+        j = k - 1
+        while j > 0 and (state, j) not in self._futures:
+            j -= 1
+        current = self._futures[(state, j)] if j else frozenset((state,))
+        for step in range(j + 1, k + 1):
             out: set = set()
-            for x in self.future(state, k - 1):
+            for x in current:
                 out.update(self.successors(x))
-            found = self._futures[key] = frozenset(out)
-        return found
+            current = self._futures[(state, step)] = frozenset(out)
+        return current
 
     def _min_des_of_future(self, state: StateKey, k: int) -> int | None:
         """``min Des`` over ``F^k(state)``, ``None`` when it is empty; memoised."""
@@ -136,12 +142,8 @@ class ReferenceEngine:
         key = (state, k)
         if key in self._min_des:
             return self._min_des[key]
-        found = None
-        for y in self.successors(state):
-            m = self._min_des_of_future(y, k - 1)
-            if m is not None and (found is None or m < found):
-                found = m
-        self._min_des[key] = found
+        des = self._des_int
+        found = self._min_des[key] = min((des(x) for x in self.future(state, k)), default=None)
         return found
 
     def _bnf_now(self, action: ActionName) -> dict[StateKey, int]:

@@ -8,9 +8,13 @@ exact string: a terminating decimal when there is one (``"0.4"``), otherwise
 
 from __future__ import annotations
 
+import re
 from fractions import Fraction
 
 ZERO = Fraction(0)
+MAX_EXPONENT = 100
+"""Decimal exponents beyond this are refused (no degree needs them; huge ones would hang)."""
+_NUMBER = re.compile(r"^[+-]?(?:[0-9]+/[0-9]+|(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE](?P<exp>[+-]?[0-9]+))?)$")
 ONE = Fraction(1)
 
 
@@ -26,10 +30,15 @@ def parse_fraction(value: object) -> Fraction:
         raise ValueError("floats are not exact; write the number as a string such as \"0.6\" or \"3/5\"")
     if isinstance(value, str):
         text = value.strip()
+        match = _NUMBER.match(text)
+        if not match:
+            raise ValueError(f"{value!r} is not a decimal or p/q number")
+        if match.group("exp") and abs(int(match.group("exp"))) > MAX_EXPONENT:
+            raise ValueError(f"{value!r} has an exponent beyond +-{MAX_EXPONENT}")
         try:
             return Fraction(text)
         except (ValueError, ZeroDivisionError):
-            raise ValueError(f"{value!r} is not a decimal or p/q number") from None
+            raise ValueError(f"{value!r} is not a decimal or p/q number (zero denominator?)") from None
     raise ValueError(f"expected a number, got {type(value).__name__}")
 
 

@@ -82,9 +82,10 @@ class ExplicitState:
 class ExplicitSystem:
     """A system given state by state (the explicit-system JSON format).
 
-    Validated on construction: every name refers to a state, Des is in [0, 1],
-    result sets are non-empty, no two states have the same atoms, the horizon
-    is not negative.  Errors are :class:`ModelError` naming the place.
+    States are identified by name; their atoms describe them (two states may
+    carry the same atoms).  Validated on construction: every name refers to a
+    state, Des is in [0, 1], result sets are non-empty, the horizon is not
+    negative.  Errors are :class:`ModelError` naming the place.
     """
 
     states: Mapping[StateName, ExplicitState]
@@ -99,15 +100,11 @@ class ExplicitSystem:
             raise ModelError("horizon", f"must be a whole number >= 0, got {self.horizon!r}")
         if not self.states:
             raise ModelError("states", "there must be at least one state")
-        seen: dict[Atoms, StateName] = {}
         for name, state in self.states.items():
             if state.name != name:
                 raise ModelError(f"states.{name}", f"state is named {state.name!r}")
             if not ZERO <= state.des <= ONE:
                 raise ModelError(f"states.{name}.des", f"{format_degree(state.des)} is outside [0, 1]")
-            if state.atoms in seen:
-                raise ModelError(f"states.{name}.atoms", f"the same atoms as state {seen[state.atoms]!r}")
-            seen[state.atoms] = name
         for source, targets in self.free_run.items():
             self._check_names(f"free_run.{source}", [source, *targets])
         for action, mapping in self.action_map.items():

@@ -44,7 +44,14 @@ JSON_CASES = {
     "negative-horizon": (GOOD_JSON.replace('"horizon": 2', '"horizon": -1'), ["horizon", ">= 0"]),
     "fractional-horizon": (GOOD_JSON.replace('"horizon": 2', '"horizon": 1.5'), ["horizon", "whole number"]),
     "wrong-format": (GOOD_JSON.replace("explicit-system@1", "explicit-system@9"), ["format"]),
-    "duplicate-atoms": (GOOD_JSON.replace('["b"]', '["a"]'), ["states.s1.atoms", "same atoms"]),
+    "huge-exponent": (GOOD_JSON.replace('"0.6"', "1e999999999"), ["states.s1.des", "exponent"]),
+    "huge-exponent-string": (GOOD_JSON.replace('"0.6"', '"1e-99999999"'), ["states.s1.des", "exponent"]),
+    "underscore-in-number": (GOOD_JSON.replace('"0.6"', '"0_6"'), ["states.s1.des", "not a decimal"]),
+    "deeply-nested": ('{"states": ' + "[" * 100000 + "]" * 100000 + "}", ["nested too deeply"]),
+    "missing-states": ('{"format": "proactive-logic/explicit-system@1"}', ["missing key 'states'"]),
+    "action-name-with-space": (GOOD_JSON.replace('"clean"', '"clean up"'), ["actions.clean up", "not of the form"]),
+    "action-name-empty": (GOOD_JSON.replace('"clean"', '""'), ["actions.", "not of the form"]),
+    "atom-with-variable": (GOOD_JSON.replace('["b"]', '["p(?x)"]'), ["states.s1.atoms[0]", "ground"]),
     "unknown-key": (GOOD_JSON.replace('"horizon"', '"horizn"'), ["horizn", "unknown key"]),
     "atoms-not-strings": (GOOD_JSON.replace('["b"]', "[1]"), ["states.s1.atoms[0]", "expected a string"]),
     "nan": (GOOD_JSON.replace('"0.6"', "NaN"), ["NaN"]),
@@ -104,6 +111,10 @@ SCENARIO_CASES = {
     "bad-atom-syntax": ("scenario.toml", 'if = ["dishes_dirty"]', 'if = ["dishes dirty("]', ["free_run[2].if[0]", "not an atom"]),
     "malformed-domain": ("domain.pddl", "(:action warn", "(:action warn (((", ["domain.pddl", "cannot read PDDL"]),
     "malformed-problem": ("problem.pddl", "(:init", "(:inot", ["problem.pddl", "cannot read PDDL"]),
+    "unknown-pddl-type": ("problem.pddl", "- weather)", "- weathr)", ["problem.pddl", "undefined name 'weathr'"]),
+    "other-domain": ("problem.pddl", "(:domain hiking)", "(:domain cooking)", ["problem.pddl", "line 4", "'cooking'"]),
+    "des-underscore": ("scenario.toml", 'des = "0.4"', 'des = "0_4"', ["desirability.rule[3].des", "not a decimal"]),
+    "domain-is-a-directory": ("scenario.toml", 'domain = "domain.pddl"', 'domain = "."', ["is a directory"]),
 }
 
 
@@ -126,6 +137,8 @@ def test_nothing_half_written(tmp_path, capsys):
     check(capsys, ["export", str(target), "-o", str(out)], "outside [0, 1]")
     assert not out.exists()
     check(capsys, ["export", str(HIKING), "-o", str(tmp_path / "no" / "dir" / "x.json")], "does not exist")
+    check(capsys, ["export", str(HIKING), "-o", str(tmp_path)], "is a directory")
+    check(capsys, ["export", str(HIKING), "-o", "/proc/x.json"], "/proc/x.json", "cannot write")
     assert list(tmp_path.glob("**/*.tmp")) == []
 
 

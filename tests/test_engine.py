@@ -144,3 +144,14 @@ class TestChoose:
         engine = ReferenceEngine(sys_)
         assert engine.degree(0, "x", "a", 0) == F(1, 5)
         assert engine.degree(3, "y", "a", 1) == F(4, 5)
+
+
+def test_long_horizons_do_not_recurse():
+    n = 3000
+    des = {f"s{i}": ("1" if i % 2 else "1/2") for i in range(n)}
+    sys_ = system(des, {f"s{i}": [f"s{i + 1}"] for i in range(n - 1)}, {"x": {"s0": ["s1"]}}, horizon=n)
+    engine = ReferenceEngine(sys_)
+    assert engine.future("s0", n - 1) == {f"s{n - 1}"}
+    assert engine.bnf("x", "s0", n - 2) == 1  # s1 + (n-2) = s(n-1), odd: Des 1
+    assert engine.degree(5, "x", "s0", n - 1) == 0  # F^(n-1)(x(s0)) is empty
+    assert engine.evaluate("s0", 2000).chosen is not None

@@ -46,3 +46,10 @@ def test_round_trip(sys_):
 def test_written_degrees_are_exact_strings():
     data = json.loads(dumps_explicit_system(parse_explicit_system(ISSUE_EXAMPLE.replace('"0.6"', '"2/3"'))))
     assert data["states"]["s1"]["des"] == "2/3"
+
+
+def test_states_are_named_and_may_share_atoms():
+    text = ISSUE_EXAMPLE.replace('["breakfast"]', "[]").replace('["dishes_dirty"]', "[]")
+    sys_ = parse_explicit_system(text)
+    assert sys_.atoms("s0") == sys_.atoms("s1") == frozenset()
+    assert ReferenceEngine(sys_).degree(0, "clean", "s1", 0) == Fraction(2, 5)

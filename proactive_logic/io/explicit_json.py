@@ -9,7 +9,9 @@
 
 ``des`` is a decimal or ``p/q`` string, or a JSON number read exactly from its
 text; a state missing from ``free_run`` has no successor; an action is
-applicable exactly in the states its map lists; ``atoms`` may be empty;
+applicable exactly in the states its map lists; ``atoms`` may be empty, and
+states are identified by their names (two may carry the same atoms); atoms
+and action names are written ``name`` or ``name(arg1,arg2)`` without spaces;
 ``horizon`` (K) is optional and defaults to 0.
 """
 
@@ -22,6 +24,7 @@ from typing import Any
 from ..errors import InputError, ModelError
 from ..exact import format_degree, parse_degree
 from ..model import ExplicitState, ExplicitSystem
+from ..scenario.atoms import split_atom
 from .files import read_text, write_atomically
 
 FORMAT = "proactive-logic/explicit-system@1"
@@ -41,6 +44,8 @@ def _loads(text: str, file: str) -> Any:
         raise InputError(file, f"line {error.lineno} column {error.colno}", f"malformed JSON: {error.msg}") from None
     except ValueError as error:
         raise InputError(file, None, str(error)) from None
+    except RecursionError:
+        raise InputError(file, None, "malformed JSON: nested too deeply") from None
 
 
 def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict:
@@ -89,8 +94,10 @@ def parse_explicit_system(text: str, file: str = "<json>") -> ExplicitSystem:
         raise InputError(file, unknown[0], f"unknown key (expected one of {', '.join(sorted(_KEYS))})")
     if data.get("format") != FORMAT:
         raise InputError(file, "format", f"expected {FORMAT!r}, got {data.get('format')!r}")
+    if "states" not in data:
+        raise InputError(file, "top level", "missing key 'states'")
     states: dict[str, ExplicitState] = {}
-    for name, body in _object(data.get("states"), file, "states").items():
+    for name, body in _object(data["states"], file, "states").items():
         place = f"states.{name}"
         body = _object(body, file, place)
         extra = sorted(set(body) - {"atoms", "des"})
@@ -98,7 +105,10 @@ def parse_explicit_system(text: str, file: str = "<json>") -> ExplicitSystem:
             raise InputError(file, f"{place}.{extra[0]}", "unknown key (expected atoms, des)")
         if "des" not in body:
             raise InputError(file, place, "missing des")
-        atoms = [_string(a, file, f"{place}.atoms[{i}]") for i, a in enumerate(_list(body.get("atoms", []), file, f"{place}.atoms"))]
+        atoms = [
+            _ground_name(a, file, f"{place}.atoms[{i}]", "atom")
+            for i, a in enumerate(_list(body.get("atoms", []), file, f"{place}.atoms"))
+        ]
         raw = body["des"]
         if isinstance(raw, (dict, list)) or raw is None or isinstance(raw, bool):
             raise InputError(file, f"{place}.des", f"expected a number, got {_kind(raw)}")
@@ -113,6 +123,7 @@ def parse_explicit_system(text: str, file: str = "<json>") -> ExplicitSystem:
     }
     actions = {}
     for action, mapping in _object(data.get("actions", {}), file, "actions").items():
+        _ground_name(action, file, f"actions.{action}", "action name")
         actions[action] = {
             source: frozenset(_names(targets, file, f"actions.{action}.{source}"))
             for source, targets in _object(mapping, file, f"actions.{action}").items()
@@ -127,6 +138,18 @@ def parse_explicit_system(text: str, file: str = "<json>") -> ExplicitSystem:
         return ExplicitSystem(states, free_run, actions, horizon)
     except ModelError as error:
         raise InputError.from_model(file, error) from None
+
+
+def _ground_name(value: Any, file: str, place: str, what: str) -> str:
+    """An atom or action name: ``name`` or ``name(arg1,arg2)``, no spaces, no variables."""
+    text = _string(value, file, place)
+    try:
+        _, args = split_atom(text)
+    except ValueError:
+        raise InputError(file, place, f"{what} {text!r} is not of the form name or name(arg1,arg2)") from None
+    if text != text.strip() or " " in text or any(a.startswith("?") for a in args):
+        raise InputError(file, place, f"{what} {text!r} must be ground and written without spaces")
+    return text
 
 
 def _names(targets: Any, file: str, place: str) -> list[str]:

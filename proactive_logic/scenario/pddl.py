@@ -61,11 +61,14 @@ class PddlModel:
         self.domain_file = str(domain)
         self.problem_file = str(problem)
         for path in (domain, problem):
+            if Path(path).is_dir():
+                raise InputError(str(path), None, "is a directory, expected a PDDL file")
             if not Path(path).is_file():
                 raise InputError(str(path), None, "no such file")
         from unified_planning.io import PDDLReader  # imported here: a second of start-up
 
         self.problem = self._parse(PDDLReader, domain, problem)
+        self._check_domain_name(domain, problem)
         self.predicates: dict[str, tuple[str, ...]] = {}
         for fluent in self.problem.fluents:
             if not fluent.type.is_bool_type():
@@ -94,7 +97,18 @@ class PddlModel:
     @staticmethod
     def _error(file: str, error: Exception) -> InputError:
         message = " ".join(str(error).split()) or type(error).__name__
+        if isinstance(error, KeyError):
+            message = f"undefined name {message}"
         return InputError(file, _location(message), f"cannot read PDDL: {message}")
+
+    def _check_domain_name(self, domain: Path, problem: Path) -> None:
+        declared = re.search(r"\(\s*domain\s+([^\s()]+)", Path(domain).read_text(encoding="utf-8"), re.I)
+        used = re.search(r"\(\s*:domain\s+([^\s()]+)", Path(problem).read_text(encoding="utf-8"), re.I)
+        if declared and used and declared.group(1).lower() != used.group(1).lower():
+            line = Path(problem).read_text(encoding="utf-8")[: used.start()].count("\n") + 1
+            raise InputError(
+                self.problem_file, f"line {line}", f"the problem is for domain {used.group(1)!r}, not {declared.group(1)!r}"
+            )
 
     # -- names ------------------------------------------------------------------
     def objects_of(self, type_name: str) -> tuple[str, ...]:
