@@ -14,11 +14,14 @@ from .errors import ExitCode, InputError, ProactiveError
 from .io.explicit_json import dumps_explicit_system
 from .io.files import write_atomically
 from .loading import Loaded, load, load_scenario
-from .report import evaluation_json, evaluation_table, step_json
+from .pipeline import MODES, Pipeline
+from .planner import DEFAULT_PLANNER, DEFAULT_TIMEOUT
+from .recognize import recognize_files
+from .report import decision_table, evaluation_json, evaluation_table, step_json
+from .reproduce import reproduce, reproduction_table
 from .scenario.system import ScenarioSystem, explicit_slice
 
 ENGINES = ("reference",)
-MODES = ("eqm",)
 
 EXIT_CODES_HELP = """exit codes:
   0   success
@@ -68,22 +71,60 @@ def cmd_opps(args: argparse.Namespace) -> int:
     return ExitCode.OK
 
 
+def _pipeline(loaded: Loaded, args: argparse.Namespace) -> Pipeline:
+    assert loaded.scenario is not None and isinstance(loaded.system, ScenarioSystem)
+    return Pipeline(loaded.scenario, loaded.system, _engine(loaded, args.engine), args.planner, args.planner_timeout)
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     loaded = load_scenario(args.scenario)
     scenario = loaded.scenario
     assert scenario is not None
-    run = scenario.run(args.run)
     horizon = loaded.horizon if args.horizon is None else args.horizon
-    engine = _engine(loaded, args.engine)
-    steps = [(label, engine.evaluate(loaded.state(label), horizon)) for label in run.states]
+    pipeline = _pipeline(loaded, args)
+    modes = [args.mode] if args.mode else list(MODES)
+    documents = []
+    for mode in modes:
+        run = scenario.run(args.run, mode)
+        steps = [(label, pipeline.decide(loaded.state(label), mode, horizon)) for label in run.states]
+        if args.json:
+            documents.append(
+                {"scenario": scenario.name, "mode": mode, "steps": [step_json(loaded.system, l, d) for l, d in steps]}
+            )
+        else:
+            print(f"{scenario.name}: mode {mode}, run {run.label}, K = {horizon}")
+            print(decision_table(loaded, steps))
+            print()
     if args.json:
-        _print_json(
-            {"scenario": scenario.name, "mode": args.mode, "steps": [step_json(loaded.system, l, ev) for l, ev in steps]}
-        )
-    else:
-        print(f"{scenario.name}: run {run.label}, mode {args.mode}, K = {horizon}, engine {engine.name}")
-        print(evaluation_table(loaded, steps))
+        _print_json(documents[0] if args.mode else {"scenario": scenario.name, "modes": documents})
     return ExitCode.OK
+
+
+def cmd_recognize(args: argparse.Namespace) -> int:
+    result = recognize_files(args.domain, args.problem, args.goals, args.observations, args.planner, args.planner_timeout)
+    if args.json:
+        _print_json(result)
+    else:
+        for goal, length in result["plan_lengths"].items():
+            print(f"{goal}: {'unsolvable' if length is None else f'{length} action(s)'}")
+        print(f"intention: {result['intention'] or 'none'}")
+        if result["intention"]:
+            print(f"plan: {' '.join(result['plan']) or '(empty)'}")
+            print(f"next action: {result['next_action']}")
+    return ExitCode.OK
+
+
+def cmd_reproduce(args: argparse.Namespace) -> int:
+    loaded = load_scenario(args.scenario)
+    pipeline = _pipeline(loaded, args)
+    cells = reproduce(loaded, pipeline)
+    if args.json:
+        _print_json({"cells": [c.to_json() for c in cells], "mismatches": sum(not c.match for c in cells)})
+    else:
+        print(reproduction_table(cells))
+        bad = sum(not c.match for c in cells)
+        print(f"{len(cells)} cells compared, {bad} mismatch(es)")
+    return ExitCode.OK if all(c.match for c in cells) else ExitCode.NEGATIVE
 
 
 def cmd_export(args: argparse.Namespace) -> int:
@@ -108,7 +149,12 @@ def _print_json(data: object) -> None:
 
 EXAMPLES = {
     "opps": ["proactive opps examples/hiking --state s2.0", "proactive opps examples/hiking --all-states --horizon 1 --json"],
-    "run": ["proactive run", "proactive run examples/hiking --mode eqm --json"],
+    "run": ["proactive run", "proactive run examples/hiking --mode eqm --json", "proactive run examples/hiking --mode hirr"],
+    "recognize": [
+        "proactive recognize --domain examples/breakfast/domain.pddl --problem examples/breakfast/problem.pddl "
+        "--goals examples/breakfast/goals.txt --observations examples/breakfast/observations.txt --json"
+    ],
+    "reproduce": ["proactive reproduce"],
     "export": ["proactive export examples/hiking -o hiking.json"],
 }
 """The examples shown by each subcommand's --help (a test runs every one)."""
@@ -125,10 +171,35 @@ def _horizon_option(p: argparse.ArgumentParser) -> None:
     p.add_argument("--horizon", type=_horizon, metavar="K", help="look-ahead K (default: the system's own)")
 
 
-def _evaluation_options(p: argparse.ArgumentParser) -> None:
-    _horizon_option(p)
+def _planner_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--planner", default=DEFAULT_PLANNER, metavar="NAME",
+                   help=f"unified-planning engine for the human's plans (default: {DEFAULT_PLANNER}, A* with LM-cut)")
+    p.add_argument("--planner-timeout", type=_seconds, default=DEFAULT_TIMEOUT, metavar="SECONDS",
+                   help=f"time limit of one planner call (default: {DEFAULT_TIMEOUT:g})")
+
+
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
+    return value
+
+
+def _scenario_argument(p: argparse.ArgumentParser) -> None:
+    p.add_argument("scenario", metavar="SCENARIO", nargs="?", help="scenario directory (default: built-in hiking)")
+
+
+def _engine_and_json(p: argparse.ArgumentParser) -> None:
     p.add_argument("--engine", choices=ENGINES, default="reference", help="which engine computes (default: reference)")
     p.add_argument("--json", action="store_true", help="print JSON")
+
+
+def _evaluation_options(p: argparse.ArgumentParser) -> None:
+    _horizon_option(p)
+    _engine_and_json(p)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -156,11 +227,33 @@ def build_parser() -> argparse.ArgumentParser:
         sub, "run", "the pipeline at each state of an observed run (the paper's tables)",
         "For each labelled state of an observed run: the opportunities inferred and the activity chosen.",
     )
-    p.add_argument("scenario", metavar="SCENARIO", nargs="?", help="scenario directory (default: built-in hiking)")
-    p.add_argument("--mode", choices=MODES, default="eqm", help="which proactive system to run")
-    p.add_argument("--run", metavar="LABEL", help="which observed run (default: the first)")
+    _scenario_argument(p)
+    p.add_argument("--mode", choices=MODES, help="which proactive system to run (default: all three)")
+    p.add_argument("--run", metavar="LABEL", help="which observed run (default: the mode's run, else the first)")
     _evaluation_options(p)
+    _planner_options(p)
     p.set_defaults(func=cmd_run)
+
+    p = _subcommand(
+        sub, "recognize", "human intention recognition on any STRIPS-style PDDL domain",
+        "The shortest plan to each goal (Fast Downward, optimal), the intention and the next action.",
+    )
+    p.add_argument("--domain", required=True, metavar="D.pddl")
+    p.add_argument("--problem", required=True, metavar="P.pddl", help="its initial state is used; its :goal is ignored")
+    p.add_argument("--goals", required=True, metavar="GOALS", help="one goal per line, e.g. (and (taken bread) (taken butter))")
+    p.add_argument("--observations", metavar="OBS", help="ground actions, one per line, applied from the initial state")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    _planner_options(p)
+    p.set_defaults(func=cmd_recognize)
+
+    p = _subcommand(
+        sub, "reproduce", "the paper's Tables 2, 3 and 4 beside the computed ones",
+        "Every cell of the paper's tables (paper_tables.toml in the scenario) beside the computed value.",
+    )
+    _scenario_argument(p)
+    _engine_and_json(p)
+    _planner_options(p)
+    p.set_defaults(func=cmd_reproduce)
 
     p = _subcommand(
         sub, "export", "write a scenario's compiled system as explicit-system JSON",

@@ -11,8 +11,9 @@ code  meaning
 1     a check answered "no" (a mismatch, a violated property)
 2     bad input: a malformed or inconsistent file, an unknown name,
       a value out of range, a wrong command line
-3     a planner or solver failed (crashed, unsupported feature)
+3     a planner or solver failed (crashed, missing, gave no answer)
 4     a planner or solver ran out of time
+5     the planner or solver does not support the problem (a PDDL feature)
 70    internal error (a bug in proactive-logic)
 130   interrupted by the user
 ====  ===========================================================
@@ -29,6 +30,7 @@ class ExitCode(IntEnum):
     BAD_INPUT = 2
     SOLVER_FAILURE = 3
     TIMEOUT = 4
+    UNSUPPORTED = 5
     INTERNAL = 70
     INTERRUPTED = 130
 
@@ -76,3 +78,25 @@ class InputError(ProactiveError, ValueError):
     def from_model(cls, file: str | None, error: ModelError, prefix: str = "") -> "InputError":
         place = ".".join(p for p in (prefix, error.place) if p)
         return cls(file, place or None, error.problem)
+
+
+class SolverError(ProactiveError, RuntimeError):
+    """A planner or solver failed; never read as "no plan" or "no opportunity"."""
+
+    exit_code = ExitCode.SOLVER_FAILURE
+
+    def __init__(self, engine: str, problem: str) -> None:
+        super().__init__(engine, problem)
+        self.engine = engine
+        self.problem = problem
+
+    def __str__(self) -> str:
+        return f"{self.engine}: {self.problem}"
+
+
+class SolverTimeout(SolverError):
+    exit_code = ExitCode.TIMEOUT
+
+
+class SolverUnsupported(SolverError):
+    exit_code = ExitCode.UNSUPPORTED

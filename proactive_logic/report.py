@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections import defaultdict
 
 from .eqm import Evaluation, Opportunity
+from .pipeline import Decision
 from .exact import format_decimal, format_degree
 from .loading import Loaded
 from .model import DynamicSystem
@@ -28,15 +29,32 @@ def evaluation_json(system: DynamicSystem, ev: Evaluation, engine: str) -> dict:
     }
 
 
-def step_json(system: DynamicSystem, label: str, ev: Evaluation) -> dict:
+def intention_json(decision: Decision) -> dict | None:
+    rec = decision.recognition
+    if rec is None or rec.intention is None:
+        return None
+    return {"goal": rec.intention, "plan": list(rec.plan), "plan_lengths": rec.plan_lengths}
+
+
+def step_json(system: DynamicSystem, label: str, decision: Decision) -> dict:
+    chosen = None
+    if decision.chosen is not None:
+        chosen = {**opportunity_json(decision.chosen, True), "activity": decision_activity(system, decision, decision.chosen)}
     return {
         "label": label,
-        "atoms": sorted(system.atoms(ev.state)),
-        "des": format_degree(system.des(ev.state)),
-        "eq": format_degree(ev.eq),
-        "opportunities": [opportunity_json(o, True) for o in ev.opportunities],
-        "chosen": opportunity_json(ev.chosen, True) if ev.chosen else None,
+        "atoms": sorted(system.atoms(decision.state)),
+        "des": format_degree(system.des(decision.state)),
+        "eq": format_degree(decision.eq),
+        "intention": intention_json(decision),
+        "opportunities": [opportunity_json(o, True) for o in decision.opportunities],
+        "chosen": chosen,
     }
+
+
+def decision_activity(system: DynamicSystem, decision: Decision, o: Opportunity) -> str:
+    if o.source == "hirr" and decision.proposal is not None:
+        return decision.proposal.activity()
+    return activity(system, o)
 
 
 # -- readable ----------------------------------------------------------------------
@@ -88,6 +106,36 @@ def grouped_lines(system: DynamicSystem, opportunities: tuple[Opportunity, ...])
         label = f"Opp_{types}" if len(kinds) == 1 else f"Opp_{{{types}}}"
         lines.append(f"{label}({action}, s, {k}) = {format_decimal(degree)}")
     return lines
+
+
+def decision_table(loaded: Loaded, decisions: list[tuple[str, Decision]]) -> str:
+    """The paper's tables: state, intention, opportunities by source, activity chosen."""
+    system = loaded.system
+    mode = decisions[0][1].mode if decisions else "eqm"
+    headers = ["state", "Des"]
+    if mode != "hirr":
+        headers.append("Eq")
+    if mode != "eqm":
+        headers += ["intention", "HIRR"]
+    if mode != "hirr":
+        headers.append("EqM")
+    headers.append("activity chosen")
+    rows = []
+    for label, d in decisions:
+        row = [label, format_decimal(system.des(d.state))]
+        if mode != "hirr":
+            row.append(format_decimal(d.eq))
+        if mode != "eqm":
+            rec = d.recognition
+            row.append(rec.intention if rec and rec.intention else "?")
+            hirr = [o for o in d.opportunities if o.source == "hirr"]
+            row.append("\n".join(f"Opp_0({o.action}, s, 0) = {format_decimal(o.degree)}" for o in hirr) or "-")
+        if mode != "hirr":
+            eqm = tuple(o for o in d.opportunities if o.source == "eqm")
+            row.append("\n".join(grouped_lines(system, eqm)) or "-")
+        row.append(decision_activity(system, d, d.chosen) if d.chosen else "-")
+        rows.append(row)
+    return render(headers, rows)
 
 
 def evaluation_table(loaded: Loaded, evaluations: list[tuple[str, Evaluation]]) -> str:

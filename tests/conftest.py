@@ -20,3 +20,10 @@ def hiking():
     from proactive_logic.loading import load
 
     return load(HIKING)
+
+
+@pytest.fixture(scope="session")
+def hiking_pipeline(hiking):
+    from proactive_logic.pipeline import Pipeline
+
+    return Pipeline(hiking.scenario, hiking.system)

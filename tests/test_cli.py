@@ -35,11 +35,30 @@ def test_opps_all_states_and_horizon(capsys):
 
 
 def test_run_json_contract(capsys):
-    out = run_json(capsys, ["run", "--json"])
+    out = run_json(capsys, ["run", "--mode", "eqm", "--json"])
     assert set(out) == {"scenario", "mode", "steps"}
     for step in out["steps"]:
-        assert set(step) == {"label", "atoms", "des", "eq", "opportunities", "chosen"}
-        assert set(step["chosen"]) == {"source", "type", "action", "k", "degree"}
+        assert set(step) == {"label", "atoms", "des", "eq", "intention", "opportunities", "chosen"}
+        assert set(step["chosen"]) == {"source", "type", "action", "k", "degree", "activity"}
+        assert step["intention"] is None  # HIRR does not run in eqm mode
+
+
+def test_default_run_shows_all_three_modes(capsys):
+    out = run_json(capsys, ["run", "--json"])
+    assert [m["mode"] for m in out["modes"]] == ["hirr", "eqm", "integrated"]
+    hirr, _, integrated = out["modes"]
+    s10 = hirr["steps"][1]
+    assert s10["intention"] == {
+        "goal": "hiking",
+        "plan": ["gather(water_bottle)", "gather(compass)", "leave_home"],
+        "plan_lengths": {"hiking": 3, "promenade": 4, "watch_tv": 4, "read_book": 4},
+    }
+    assert s10["chosen"]["activity"] == "gather water bottle now" and s10["chosen"]["source"] == "hirr"
+    assert hirr["steps"][2]["chosen"]["activity"] == "tell the human they are ready to leave home for hiking"
+    assert [s["label"] for s in integrated["steps"]] == ["s0", "s1.0", "s2.0'", "s3.0"]
+    sources = {o["source"] for s in integrated["steps"] for o in s["opportunities"]}
+    assert sources == {"hirr", "eqm"}
+    assert integrated["steps"][2]["chosen"]["activity"] == "warn the human of the weather now, effect seen in 2 steps"
 
 
 def test_export_then_opps_on_the_file(tmp_path, capsys):

@@ -15,6 +15,7 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any, Mapping
 
+from ..des_change import DesChange
 from ..errors import InputError, ModelError
 from ..exact import parse_degree
 from ..io.files import read_text
@@ -25,6 +26,8 @@ from .pddl import PddlModel
 FORMAT = "proactive-logic/scenario@1"
 SCENARIO_FILE = "scenario.toml"
 COMBINE_MODES = ("first", "min", "product")
+RUN_MODES = ("hirr", "eqm", "integrated")
+MERGED_BY_NAME = {"free_run": "name", "runs": "label"}
 
 
 @dataclass(frozen=True)
@@ -91,8 +94,12 @@ class SchemeSpec:
 
 @dataclass(frozen=True)
 class ObservedRun:
+    """A labelled sequence of named states; ``mode`` is the proactive system
+    (``hirr``, ``eqm``, ``integrated``) whose run it records, if any."""
+
     label: str
     states: tuple[str, ...]
+    mode: str | None = None
 
 
 @dataclass(frozen=True)
@@ -111,9 +118,13 @@ class Scenario:
     goals: tuple[Goal, ...]
     states: Mapping[str, Atoms]
     runs: tuple[ObservedRun, ...]
+    des_change: DesChange
 
-    def run(self, label: str | None) -> ObservedRun:
+    def run(self, label: str | None, mode: str | None = None) -> ObservedRun:
         if label is None:
+            for run in self.runs:
+                if mode is not None and run.mode == mode:
+                    return run
             return self.runs[0]
         for run in self.runs:
             if run.label == label:
@@ -140,6 +151,11 @@ class _Reader:
             if key not in data:
                 raise self.fail(place or "top level", f"missing key {key!r}")
         return data
+
+    def tables(self, value: Any, place: str) -> list:
+        if not isinstance(value, list):
+            raise self.fail(place, f"expected an array of tables ([[{place}]])")
+        return value
 
     def string(self, value: Any, place: str) -> str:
         if not isinstance(value, str):
@@ -173,15 +189,64 @@ def read_scenario(path: Path | str) -> Scenario:
     """Read a scenario directory (or its ``scenario.toml``)."""
     path = Path(path)
     file = path / SCENARIO_FILE if path.is_dir() else path
+    data = _load_toml(file, ())
+    try:
+        return _build(data, file)
+    except ModelError as error:
+        raise InputError.from_model(str(file), error) from None
+
+
+def _load_toml(file: Path, chain: tuple[Path, ...]) -> dict:
+    """The file's TOML, merged over the scenario it ``extends`` (if any).
+
+    Merging: tables merge key by key; ``[[free_run]]`` rules and
+    ``[[desirability.rule]]`` rules replace the parent's rule of the same
+    ``name`` (others are appended), ``[[runs]]`` likewise by ``label``; any
+    other value replaces the parent's.  ``domain`` and ``problem`` stay
+    relative to the file that names them.
+    """
     text = read_text(file)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise InputError(str(file), None, f"malformed TOML: {error}") from None
-    try:
-        return _build(data, file)
-    except ModelError as error:
-        raise InputError.from_model(str(file), error) from None
+    for key in ("domain", "problem"):
+        if isinstance(data.get(key), str):
+            data[key] = str(file.parent / data[key])
+    parent_name = data.pop("extends", None)
+    if parent_name is None:
+        return data
+    if not isinstance(parent_name, str):
+        raise InputError(str(file), "extends", "expected the path of a scenario file")
+    parent = (file.parent / parent_name).resolve()
+    if parent.is_dir():
+        parent = parent / SCENARIO_FILE
+    if parent in chain or parent == file.resolve():
+        raise InputError(str(file), "extends", "scenarios extend each other in a cycle")
+    return _merge(_load_toml(parent, (*chain, file.resolve())), data, "")
+
+
+def _merge(base: dict, over: dict, path: str) -> dict:
+    out = dict(base)
+    for key, value in over.items():
+        here = f"{path}.{key}" if path else key
+        old = out.get(key)
+        by = MERGED_BY_NAME.get(here) or ("name" if here == "desirability.rule" else None)
+        if by and isinstance(old, list) and isinstance(value, list):
+            merged = list(old)
+            for item in value:
+                name = item.get(by) if isinstance(item, dict) else None
+                index = next((i for i, o in enumerate(merged) if isinstance(o, dict) and name is not None and o.get(by) == name), None)
+                if index is None:
+                    merged.append(item)
+                else:
+                    merged[index] = item
+            out[key] = merged
+        elif isinstance(old, dict) and isinstance(value, dict):
+            out[key] = _merge(old, value, here)
+        else:
+            out[key] = value
+    return out
 
 
 def _build(data: dict, file: Path) -> Scenario:
@@ -190,13 +255,14 @@ def _build(data: dict, file: Path) -> Scenario:
         data,
         "",
         {"format", "name", "domain", "problem", "horizon", "agents", "clock", "free_run", "desirability",
-         "schemes", "goals", "states", "runs"},
+         "schemes", "goals", "states", "runs", "hirr", "extends"},
         {"format", "domain", "problem", "horizon", "agents", "desirability", "schemes", "goals", "states", "runs"},
     )
     if top["format"] != FORMAT:
         raise r.fail("format", f"expected {FORMAT!r}, got {top['format']!r}")
     directory = file.parent
-    pddl = PddlModel(directory / r.string(top["domain"], "domain"), directory / r.string(top["problem"], "problem"))
+    # _load_toml has made both paths relative to the file that names them
+    pddl = PddlModel(Path(r.string(top["domain"], "domain")), Path(r.string(top["problem"], "problem")))
     horizon = r.integer(top["horizon"], "horizon", minimum=0)
 
     agents = r.table(top["agents"], "agents", {"human", "robot"}, {"human", "robot"})
@@ -245,10 +311,7 @@ def _build(data: dict, file: Path) -> Scenario:
         return eff
 
     rules = []
-    raw_rules = top.get("free_run", [])
-    if not isinstance(raw_rules, list):
-        raise r.fail("free_run", "expected an array of tables ([[free_run]])")
-    for i, raw in enumerate(raw_rules):
+    for i, raw in enumerate(r.tables(top.get("free_run", []), "free_run")):
         place = f"free_run[{i}]"
         rule = r.table(raw, place, {"name", "at", "if", "then"}, {"then"})
         name = r.string(rule.get("name", f"rule{i}"), f"{place}.name")
@@ -274,10 +337,7 @@ def _build(data: dict, file: Path) -> Scenario:
         raise r.fail("desirability.combine", f"expected one of {', '.join(COMBINE_MODES)}, got {combine!r}")
     default = r.degree(des.get("default", "1"), "desirability.default")
     des_rules = []
-    raw_des_rules = des.get("rule", [])
-    if not isinstance(raw_des_rules, list):
-        raise r.fail("desirability.rule", "expected an array of tables ([[desirability.rule]])")
-    for i, raw in enumerate(raw_des_rules):
+    for i, raw in enumerate(r.tables(des.get("rule", []), "desirability.rule")):
         place = f"desirability.rule[{i}]"
         rule = r.table(raw, place, {"name", "if", "des"}, {"if", "des"})
         des_rules.append(
@@ -386,14 +446,29 @@ def _build(data: dict, file: Path) -> Scenario:
         raise r.fail("runs", "expected at least one observed run ([[runs]])")
     for i, raw in enumerate(raw_runs):
         place = f"runs[{i}]"
-        run = r.table(raw, place, {"label", "states"}, {"label", "states"})
+        run = r.table(raw, place, {"label", "states", "mode"}, {"label", "states"})
+        mode = None
+        if "mode" in run:
+            mode = r.string(run["mode"], f"{place}.mode")
+            if mode not in RUN_MODES:
+                raise r.fail(f"{place}.mode", f"expected one of {', '.join(RUN_MODES)}, got {mode!r}")
         names = r.strings(run["states"], f"{place}.states")
         for j, name in enumerate(names):
             if name not in states:
                 raise r.fail(f"{place}.states[{j}]", f"unknown state {name!r}")
         if not names:
             raise r.fail(f"{place}.states", "an observed run needs at least one state")
-        runs.append(ObservedRun(r.string(run["label"], f"{place}.label"), tuple(names)))
+        runs.append(ObservedRun(r.string(run["label"], f"{place}.label"), tuple(names), mode))
+
+    des_change = DesChange()
+    if "hirr" in top:
+        h = r.table(top["hirr"], "hirr", {"des_change", "effect"})
+        try:
+            des_change = DesChange(
+                r.string(h.get("des_change", "clamp"), "hirr.des_change"), r.degree(h.get("effect", "1/2"), "hirr.effect")
+            )
+        except ModelError as error:
+            raise r.fail(error.place, error.problem) from None
 
     return Scenario(
         name=r.string(top.get("name", directory.name), "name"),
@@ -410,4 +485,5 @@ def _build(data: dict, file: Path) -> Scenario:
         goals=tuple(goals),
         states=states,
         runs=tuple(runs),
+        des_change=des_change,
     )

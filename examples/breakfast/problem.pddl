@@ -1,0 +1,4 @@
+(define (problem breakfast-1)
+  (:domain breakfast)
+  (:init)
+  (:goal (made_breakfast)))
