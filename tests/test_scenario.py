@@ -134,3 +134,16 @@ def test_builtin_scenario_is_the_example():
     from proactive_logic.loading import builtin_scenario
 
     assert (builtin_scenario() / "scenario.toml").read_text() == (HIKING / "scenario.toml").read_text()
+
+
+def test_planner_lengths_equal_bfs_on_the_toy_scenario(tmp_path):
+    from bfs import bfs_plan_length
+    from proactive_logic.planner import Planner
+
+    loaded = toy(tmp_path, more_states='dark = { atoms = [] }')
+    sc = loaded.scenario
+    planner = Planner(sc.pddl, sc.human_actions)
+    for name in ("init", "dark"):
+        state = loaded.state(name)
+        for goal in sc.goals:
+            assert planner.shortest_plan(state, goal).length == bfs_plan_length(sc.pddl, sc.human_actions, state, goal)
