@@ -1,8 +1,12 @@
-"""EqM(s, K) on layered synthetic systems: the memoised reference engine beside
-the naive transcription of the formulas (tests/naive_eqm.py), in one run.
+"""EqM(s, K) on layered synthetic systems, in one run:
 
-    python benchmarks/eqm_scaling.py                 # the README's table
-    python benchmarks/eqm_scaling.py --states 1000 --horizons 1 2 3 --actions 5
+1. the memoised reference engine beside the naive transcription of the
+   formulas (tests/naive_eqm.py);
+2. the ASP (clingo) and SMT (z3) engines beside the reference engine, as
+   ratios, on the same kind of systems (--solver-states, --solver-horizons).
+
+    python benchmarks/eqm_scaling.py                 # the README's tables
+    python benchmarks/eqm_scaling.py --states 1000 --horizons 1 2 3 --actions 5 --solver-states
 
 A layered system has ``layers`` layers of equal width; every state has
 ``branching`` free-run successors in the next layer (the last layer is a dead
@@ -83,7 +87,43 @@ def main() -> None:
     parser.add_argument("--horizons", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6])
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--naive-budget", type=float, default=120.0, help="seconds the naive run may take, estimated")
+    parser.add_argument("--solver-states", type=int, nargs="*", default=[1_000, 10_000])
+    parser.add_argument("--solver-horizons", type=int, nargs="+", default=[1, 2, 3, 4])
     args = parser.parse_args()
+    memo_versus_naive(args)
+    if args.solver_states:
+        solvers_versus_reference(args)
+
+
+def _median_time(make, state, horizon, repeat):
+    times, result = [], None
+    for _ in range(repeat):
+        start = time.perf_counter()
+        result = make().evaluate(state, horizon)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), result
+
+
+def solvers_versus_reference(args) -> None:
+    from proactive_logic.asp_engine import AspEngine
+    from proactive_logic.smt_engine import SmtEngine
+
+    print()
+    print(f"solver engines, fresh engine per run (no cache), medians of {args.repeat}")
+    print(f"{'states':>8} {'K':>2} {'reference s':>12} {'asp s':>8} {'asp/ref':>8} {'smt s':>8} {'smt/ref':>8}")
+    for n in args.solver_states:
+        system = layered_system(n, args.branching, args.actions, args.layers)
+        state = next(iter(system.states))
+        for k in args.solver_horizons:
+            ref_t, ref = _median_time(lambda: ReferenceEngine(system), state, k, args.repeat)
+            asp_t, asp = _median_time(lambda: AspEngine(system), state, k, args.repeat)
+            smt_t, smt = _median_time(lambda: SmtEngine(system), state, k, args.repeat)
+            assert ref.opportunities == asp.opportunities == smt.opportunities
+            print(f"{n:>8} {k:>2} {ref_t:>12.4f} {asp_t:>8.3f} {asp_t / ref_t:>7.1f}x {smt_t:>8.3f} {smt_t / ref_t:>7.1f}x",
+                  flush=True)
+
+
+def memo_versus_naive(args) -> None:
 
     print(f"branching {args.branching}, {args.actions} action schemes, {args.layers} layers; times are medians of {args.repeat} (naive: 1 run)")
     print(f"{'states':>8} {'K':>2} {'|F^K(s)|':>9} {'memoised s':>11} {'naive s':>10} {'naive/memo':>11}")

@@ -14,14 +14,17 @@ from .errors import ExitCode, InputError, ProactiveError
 from .io.explicit_json import dumps_explicit_system
 from .io.files import write_atomically
 from .loading import Loaded, load, load_scenario
+from .crosscheck import crosscheck
+from .engines import ENGINE_NAMES, make_engine, prepare
 from .pipeline import MODES, Pipeline
+from .table import render
 from .planner import DEFAULT_PLANNER, DEFAULT_TIMEOUT
 from .recognize import recognize_files
 from .report import decision_table, evaluation_json, evaluation_table, step_json
 from .reproduce import reproduce, reproduction_table
 from .scenario.system import ScenarioSystem, explicit_slice
 
-ENGINES = ("reference",)
+ENGINES = ("reference", "asp", "smt")
 
 EXIT_CODES_HELP = """exit codes:
   0   success
@@ -50,17 +53,19 @@ def _horizon(text: str) -> int:
     return value
 
 
-def _engine(loaded: Loaded, name: str):
-    if name == "reference":
-        return ReferenceEngine(loaded.system)
-    raise InputError(None, "--engine", f"unknown engine {name!r}")
+def _engine(loaded: Loaded, args: argparse.Namespace):
+    name = args.engine
+    if name == "asp" and getattr(args, "asp_encoding", "explicit") == "factored":
+        name = "asp-factored"
+    return make_engine(name, loaded.system, timeout=getattr(args, "solver_timeout", None))
 
 
 def cmd_opps(args: argparse.Namespace) -> int:
     loaded = load(args.system)
     horizon = loaded.horizon if args.horizon is None else args.horizon
-    engine = _engine(loaded, args.engine)
+    engine = _engine(loaded, args)
     states = loaded.all_states() if args.all_states else [loaded.state(args.state)]
+    prepare(engine, states, horizon)
     evaluations = [engine.evaluate(s, horizon) for s in states]
     if args.json:
         objects = [evaluation_json(loaded.system, ev, engine.name) for ev in evaluations]
@@ -73,7 +78,7 @@ def cmd_opps(args: argparse.Namespace) -> int:
 
 def _pipeline(loaded: Loaded, args: argparse.Namespace) -> Pipeline:
     assert loaded.scenario is not None and isinstance(loaded.system, ScenarioSystem)
-    return Pipeline(loaded.scenario, loaded.system, _engine(loaded, args.engine), args.planner, args.planner_timeout)
+    return Pipeline(loaded.scenario, loaded.system, _engine(loaded, args), args.planner, args.planner_timeout)
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -127,6 +132,64 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     return ExitCode.OK if all(c.match for c in cells) else ExitCode.NEGATIVE
 
 
+def cmd_crosscheck(args: argparse.Namespace) -> int:
+    loaded = load(args.system)
+    horizon = loaded.horizon if args.horizon is None else args.horizon
+    names = args.engines.split(",") if args.engines else (
+        ["reference", "asp", "asp-factored", "smt"] if loaded.scenario is not None else ["reference", "asp", "smt"])
+    engines = [make_engine(n.strip(), loaded.system, timeout=args.solver_timeout) for n in names]
+    report = crosscheck(loaded.system, engines, loaded.all_states(), horizon)
+    if args.json:
+        _print_json(report.to_json())
+    else:
+        print(f"{loaded.source}: K = {horizon}, engines {', '.join(report.engines)}")
+        print(f"{report.states} states, {report.quantities} quantities (every Opp_i(a, s, k), Eq and the choice), "
+              f"{report.values} values compared: {len(report.mismatches)} mismatch(es)")
+        if report.mismatches:
+            rows = [[m.state, m.action or "-", m.kind, "-" if m.k is None else str(m.k),
+                     "\n".join(f"{e}: {v}" for e, v in m.values.items())] for m in report.mismatches]
+            print(render(["state", "action", "type", "k", "values"], rows))
+    return ExitCode.NEGATIVE if report.mismatches else ExitCode.OK
+
+
+def cmd_export_facts(args: argparse.Namespace) -> int:
+    from .asp_engine import explicit_facts, factored_facts
+
+    loaded = load(args.system)
+    horizon = loaded.horizon if args.horizon is None else args.horizon
+    system = loaded.system
+    d = system.des_denominator()
+    if args.encoding == "factored":
+        if not isinstance(system, ScenarioSystem):
+            raise InputError(loaded.source, None, "the factored encoding needs a scenario directory")
+        if args.state is None:
+            raise InputError(None, "--state", "the factored encoding evaluates one state: give --state")
+        facts = factored_facts(system, loaded.state(args.state))
+        programs = "encodings/asp/factored.lp encodings/asp/eqm.lp"
+    else:
+        if isinstance(system, ScenarioSystem):
+            assert loaded.scenario is not None
+            named = {system.state_named(n): n for n in loaded.scenario.states}
+            roots = [loaded.state(args.state)] if args.state else list(named)
+            system = explicit_slice(system, roots, horizon, named)
+            current = [named[r] for r in roots]
+        else:
+            current = [args.state] if args.state else list(system.states)
+            if args.state:
+                loaded.state(args.state)
+        facts = explicit_facts(system, current)
+        programs = "encodings/asp/eqm.lp"
+    header = (f"% proactive-logic facts for {programs}, from {loaded.source}\n"
+              f"% run: python -m clingo {programs} {args.output} -c horizon={horizon} -c den={d}\n")
+    text = header + facts
+    if args.output == "-":
+        sys.stdout.write(text)
+    else:
+        write_atomically(args.output, text)
+        print(f"wrote {args.output}", file=sys.stderr)
+    return ExitCode.OK
+
+
 def cmd_export(args: argparse.Namespace) -> int:
     loaded = load_scenario(args.scenario)
     system = loaded.system
@@ -155,6 +218,9 @@ EXAMPLES = {
         "--goals examples/breakfast/goals.txt --observations examples/breakfast/observations.txt --json"
     ],
     "reproduce": ["proactive reproduce"],
+    "crosscheck": ["proactive crosscheck examples/hiking", "proactive crosscheck examples/hiking --engines reference,smt --json"],
+    "export-facts": ["proactive export-facts examples/hiking -o hiking-facts.lp",
+                     "proactive export-facts examples/hiking --encoding factored --state s2.0 -o s20.lp"],
     "export": ["proactive export examples/hiking -o hiking.json"],
 }
 """The examples shown by each subcommand's --help (a test runs every one)."""
@@ -192,9 +258,20 @@ def _scenario_argument(p: argparse.ArgumentParser) -> None:
     p.add_argument("scenario", metavar="SCENARIO", nargs="?", help="scenario directory (default: built-in hiking)")
 
 
+def _json_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--json", action="store_true", help="print JSON")
+
+
+def _solver_timeout(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--solver-timeout", type=_seconds, metavar="SECONDS", help="time limit of one solver call (default: none)")
+
+
 def _engine_and_json(p: argparse.ArgumentParser) -> None:
     p.add_argument("--engine", choices=ENGINES, default="reference", help="which engine computes (default: reference)")
-    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--asp-encoding", choices=("explicit", "factored"), default="explicit",
+                   help="with --engine asp: the explicit or the factored encoding (scenarios only)")
+    _solver_timeout(p)
+    _json_option(p)
 
 
 def _evaluation_options(p: argparse.ArgumentParser) -> None:
@@ -242,7 +319,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--problem", required=True, metavar="P.pddl", help="its initial state is used; its :goal is ignored")
     p.add_argument("--goals", required=True, metavar="GOALS", help="one goal per line, e.g. (and (taken bread) (taken butter))")
     p.add_argument("--observations", metavar="OBS", help="ground actions, one per line, applied from the initial state")
-    p.add_argument("--json", action="store_true", help="print JSON")
+    _json_option(p)
     _planner_options(p)
     p.set_defaults(func=cmd_recognize)
 
@@ -254,6 +331,30 @@ def build_parser() -> argparse.ArgumentParser:
     _engine_and_json(p)
     _planner_options(p)
     p.set_defaults(func=cmd_reproduce)
+
+    p = _subcommand(
+        sub, "crosscheck", "every EqM value by every engine, compared",
+        "Every Opp_i(a, s, k), Eq(s, K) and the chosen opportunity at every state, by each engine; exit 1 on any mismatch.",
+    )
+    p.add_argument("system", metavar="SYSTEM_OR_SCENARIO", help="explicit-system JSON file or scenario directory")
+    p.add_argument("--engines", metavar="LIST",
+                   help=f"comma-separated, first is the baseline (default: reference,asp,smt; scenarios also asp-factored); "
+                        f"from {', '.join(ENGINE_NAMES)}")
+    _horizon_option(p)
+    _solver_timeout(p)
+    _json_option(p)
+    p.set_defaults(func=cmd_crosscheck)
+
+    p = _subcommand(
+        sub, "export-facts", "write ASP facts for the plain clingo executable (see encodings/README.md)",
+        "Write the system as facts for encodings/asp/eqm.lp (explicit) or factored.lp + eqm.lp (factored).",
+    )
+    p.add_argument("system", metavar="SYSTEM", help="explicit-system JSON file or scenario directory")
+    p.add_argument("-o", "--output", required=True, metavar="FILE", help="output file ('-' for standard output)")
+    p.add_argument("--encoding", choices=("explicit", "factored"), default="explicit")
+    p.add_argument("--state", metavar="S", help="the state to evaluate (default: all; required for factored)")
+    _horizon_option(p)
+    p.set_defaults(func=cmd_export_facts)
 
     p = _subcommand(
         sub, "export", "write a scenario's compiled system as explicit-system JSON",

@@ -274,16 +274,7 @@ class ReferenceEngine:
         return ONE - max((o.degree for o in self.pool(state, horizon)), default=Fraction(0))
 
     def evaluate(self, state: StateKey, horizon: int) -> "Evaluation":
-        inferred = self.opportunities(state, horizon)
-        top = inferred[0].degree if inferred else Fraction(0)
-        return Evaluation(
-            state=state,
-            horizon=horizon,
-            eq=ONE - top,
-            opportunities=tuple(inferred),
-            argmax=tuple(o for o in inferred if o.degree == top),
-            chosen=inferred[0] if inferred else None,
-        )
+        return evaluation_from_pool(state, horizon, self.pool(state, horizon))
 
     def eqm(self, state: StateKey, horizon: int) -> Opportunity | None:
         """Algorithm 2: the chosen opportunity when ``Eq(s, K) < 1``, else ``None``."""
@@ -301,3 +292,17 @@ class Evaluation:
     opportunities: tuple[Opportunity, ...]
     argmax: tuple[Opportunity, ...]
     chosen: Opportunity | None
+
+
+def evaluation_from_pool(state: StateKey, horizon: int, pool: Iterable[Opportunity]) -> Evaluation:
+    """Eq, the inferred opportunities (best first), the argmax set and the choice, from a pool."""
+    inferred = sorted((o for o in pool if o.degree > 0), key=Opportunity.sort_key)
+    top = inferred[0].degree if inferred else Fraction(0)
+    return Evaluation(
+        state=state,
+        horizon=horizon,
+        eq=ONE - top,
+        opportunities=tuple(inferred),
+        argmax=tuple(o for o in inferred if o.degree == top),
+        chosen=inferred[0] if inferred else None,
+    )

@@ -4,25 +4,14 @@ file, a scenario directory, or a scenario's ``scenario.toml``."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 
 from .errors import InputError, ModelError
 from .io.explicit_json import read_explicit_system
 from .model import DynamicSystem, ExplicitSystem, StateKey
-from .scenario.spec import SCENARIO_FILE, Scenario, read_scenario
+from .resources import builtin_scenario
+from .scenario.spec import Scenario, read_scenario
 from .scenario.system import ScenarioSystem
-
-
-def builtin_scenario(name: str = "hiking") -> Path:
-    """The built-in scenario directory shipped with the package (``examples/NAME``)."""
-    source_tree = Path(__file__).resolve().parent.parent / "examples" / name
-    if (source_tree / SCENARIO_FILE).is_file():
-        return source_tree
-    packaged = Path(str(resources.files("proactive_logic.builtin").joinpath(name)))
-    if (packaged / SCENARIO_FILE).is_file():
-        return packaged
-    raise InputError(None, None, f"the built-in scenario {name!r} is not installed")
 
 
 @dataclass(frozen=True)

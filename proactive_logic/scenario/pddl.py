@@ -31,6 +31,7 @@ class GroundAction:
     precondition: StateTest
     add: tuple[tuple[StateTest, str], ...]
     delete: tuple[tuple[StateTest, str], ...]
+    conditional: bool = False
 
     @property
     def name(self) -> str:
@@ -173,9 +174,39 @@ class PddlModel:
                     target.append((test, self._atom_of(effect.fluent, binding)))
             except (ValueError, KeyError) as error:
                 raise InputError(self.domain_file, f"action {action_name}", f"unsupported PDDL: {error}") from None
-            instances.append(GroundAction(action_name, tuple(values), pre, tuple(add), tuple(delete)))
+            conditional = any(e.is_conditional() for e in action.effects)
+            instances.append(GroundAction(action_name, tuple(values), pre, tuple(add), tuple(delete), conditional))
         found = self._grounded[action_name] = tuple(instances)
         return found
+
+    def precondition_dnf(self, action_name: str, args: tuple[str, ...]) -> list[tuple[frozenset[str], frozenset[str]]]:
+        """The ground precondition as a disjunction of (positive, negative) atom sets."""
+        action = self.actions[action_name]
+        binding = {p.name: v for p, v in zip(action.parameters, args)}
+        clauses = [(frozenset(), frozenset())]
+        for node in action.preconditions:
+            clauses = [(p1 | p2, n1 | n2) for p1, n1 in clauses for p2, n2 in self._dnf(node, binding, False)]
+        return [(p, n) for p, n in clauses if not (p & n)]
+
+    def _dnf(self, node, binding: dict, negated: bool) -> list[tuple[frozenset[str], frozenset[str]]]:
+        if node.is_fluent_exp():
+            atom = frozenset((self._atom_of(node, binding),))
+            return [(frozenset(), atom)] if negated else [(atom, frozenset())]
+        if node.is_bool_constant():
+            return [] if node.is_true() == negated else [(frozenset(), frozenset())]
+        if node.is_not():
+            return self._dnf(node.arg(0), binding, not negated)
+        if node.is_and() != negated and (node.is_and() or node.is_or()):  # a conjunction
+            clauses = [(frozenset(), frozenset())]
+            for arg in node.args:
+                clauses = [(p1 | p2, n1 | n2) for p1, n1 in clauses for p2, n2 in self._dnf(arg, binding, negated)]
+            return clauses
+        if node.is_and() or node.is_or():  # a disjunction
+            return [c for arg in node.args for c in self._dnf(arg, binding, negated)]
+        if node.is_equals():
+            left, right = (self._object_of(a, binding) for a in node.args)
+            return [(frozenset(), frozenset())] if (left == right) != negated else []
+        raise ValueError(f"unsupported expression {node}")
 
     def _compile_all(self, nodes, binding: dict) -> StateTest:
         tests = [self._compile(n, binding) for n in nodes]
