@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+from pathlib import Path
 import sys
 from typing import Sequence
 
@@ -14,6 +15,7 @@ from .errors import ExitCode, InputError, ProactiveError
 from .io.explicit_json import dumps_explicit_system
 from .io.files import write_atomically
 from .loading import Loaded, load, load_scenario
+from .conventions import NAMED as CONVENTIONS
 from .crosscheck import crosscheck
 from .engines import ENGINE_NAMES, make_engine, prepare
 from .pipeline import MODES, Pipeline
@@ -57,7 +59,11 @@ def _engine(loaded: Loaded, args: argparse.Namespace):
     name = args.engine
     if name == "asp" and getattr(args, "asp_encoding", "explicit") == "factored":
         name = "asp-factored"
-    return make_engine(name, loaded.system, timeout=getattr(args, "solver_timeout", None))
+    return make_engine(name, loaded.system, _conventions(args), timeout=getattr(args, "solver_timeout", None))
+
+
+def _conventions(args: argparse.Namespace):
+    return CONVENTIONS[getattr(args, "conventions", "default")]
 
 
 def cmd_opps(args: argparse.Namespace) -> int:
@@ -137,7 +143,7 @@ def cmd_crosscheck(args: argparse.Namespace) -> int:
     horizon = loaded.horizon if args.horizon is None else args.horizon
     names = args.engines.split(",") if args.engines else (
         ["reference", "asp", "asp-factored", "smt"] if loaded.scenario is not None else ["reference", "asp", "smt"])
-    engines = [make_engine(n.strip(), loaded.system, timeout=args.solver_timeout) for n in names]
+    engines = [make_engine(n.strip(), loaded.system, _conventions(args), timeout=args.solver_timeout) for n in names]
     report = crosscheck(loaded.system, engines, loaded.all_states(), horizon)
     if args.json:
         _print_json(report.to_json())
@@ -190,6 +196,47 @@ def cmd_export_facts(args: argparse.Namespace) -> int:
     return ExitCode.OK
 
 
+def cmd_prove(args: argparse.Namespace) -> int:
+    from .proofs.catalogue import CATALOGUE
+    from .prover import Refuted, Unknown, prove
+
+    theorems = CATALOGUE
+    if args.theorem:
+        theorems = [t for t in CATALOGUE if t.name == args.theorem]
+        if not theorems:
+            raise InputError(None, "--theorem", f"unknown theorem {args.theorem!r} (see proactive prove --list)")
+    if args.list:
+        for t in CATALOGUE:
+            print(f"{t.name}: {t.statement} [{t.conventions.name}; expected {t.expected}]")
+        return ExitCode.OK
+    out_dir = Path(args.output_dir)
+    rows, records, ok = [], [], True
+    for t in theorems:
+        try:
+            proof = prove(t, args.bound, args.horizon, out_dir, args.solver_timeout)
+            outcome, scope, z3_answer, cvc5_answer, seconds, file = "proved", proof.scope, "unsat", "unsat", proof.seconds, None
+        except Refuted as refuted:
+            outcome, scope, z3_answer, cvc5_answer, seconds, file = "refuted", refuted.scope, "sat", "sat", refuted.seconds, str(refuted.file)
+        except Unknown as unknown:
+            answers = ("unknown", "-") if unknown.solver == "z3" else ("-", "unknown")
+            outcome, scope, (z3_answer, cvc5_answer), seconds, file = "unknown", f"N = {args.bound}, K <= {args.horizon}", answers, 0.0, str(unknown.file)
+        good = outcome == t.expected
+        ok = ok and good
+        records.append({"theorem": t.name, "statement": t.statement, "conventions": t.conventions.name, "scope": scope,
+                        "z3": z3_answer, "cvc5": cvc5_answer, "outcome": outcome, "expected": t.expected,
+                        "as_expected": good, "seconds": round(seconds, 3),
+                        "counterexample": file if outcome == "refuted" else None,
+                        "query": file if outcome == "unknown" else None, "note": t.note})
+        rows.append([t.name, scope, z3_answer, cvc5_answer, f"{seconds:.1f} s",
+                     outcome + ("" if good else f" (EXPECTED {t.expected.upper()})") + (f"\n{file}" if file else "")])
+    if args.json:
+        _print_json({"bound": args.bound, "horizon": args.horizon, "theorems": records, "all_as_expected": ok})
+    else:
+        print(render(["theorem", "scope", "z3", "cvc5", "time", "outcome"], rows))
+        print(f"{len(records)} theorems, {'all as expected' if ok else 'NOT ALL AS EXPECTED'}")
+    return ExitCode.OK if ok else ExitCode.NEGATIVE
+
+
 def cmd_export(args: argparse.Namespace) -> int:
     loaded = load_scenario(args.scenario)
     system = loaded.system
@@ -222,6 +269,7 @@ EXAMPLES = {
     "export-facts": ["proactive export-facts examples/hiking -o hiking-facts.lp",
                      "proactive export-facts examples/hiking --encoding factored --state s2.0 -o s20.lp"],
     "export": ["proactive export examples/hiking -o hiking.json"],
+    "prove": ["proactive prove --theorem k-zero-is-opp0", "proactive prove --theorem desirable-state-in-equilibrium --json"],
 }
 """The examples shown by each subcommand's --help (a test runs every one)."""
 
@@ -244,6 +292,13 @@ def _planner_options(p: argparse.ArgumentParser) -> None:
                    help=f"time limit of one planner call (default: {DEFAULT_TIMEOUT:g})")
 
 
+def _positive(text: str) -> int:
+    value = _horizon(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    return value
+
+
 def _seconds(text: str) -> float:
     try:
         value = float(text)
@@ -262,6 +317,12 @@ def _json_option(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print JSON")
 
 
+def _conventions_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--conventions", choices=sorted(CONVENTIONS), default="default",
+                   help="default (sup/inf of {} = 0, dead ends have no future), inf-empty-one (inf {} = 1) "
+                        "or stutter (a dead end loops on itself); see README")
+
+
 def _solver_timeout(p: argparse.ArgumentParser) -> None:
     p.add_argument("--solver-timeout", type=_seconds, metavar="SECONDS", help="time limit of one solver call (default: none)")
 
@@ -270,6 +331,7 @@ def _engine_and_json(p: argparse.ArgumentParser) -> None:
     p.add_argument("--engine", choices=ENGINES, default="reference", help="which engine computes (default: reference)")
     p.add_argument("--asp-encoding", choices=("explicit", "factored"), default="explicit",
                    help="with --engine asp: the explicit or the factored encoding (scenarios only)")
+    _conventions_option(p)
     _solver_timeout(p)
     _json_option(p)
 
@@ -341,6 +403,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"comma-separated, first is the baseline (default: reference,asp,smt; scenarios also asp-factored); "
                         f"from {', '.join(ENGINE_NAMES)}")
     _horizon_option(p)
+    _conventions_option(p)
     _solver_timeout(p)
     _json_option(p)
     p.set_defaults(func=cmd_crosscheck)
@@ -355,6 +418,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--state", metavar="S", help="the state to evaluate (default: all; required for factored)")
     _horizon_option(p)
     p.set_defaults(func=cmd_export_facts)
+
+    p = _subcommand(
+        sub, "prove", "the theorem catalogue, proved by z3 and cvc5 or refuted with a counterexample",
+        "Every theorem of proofs/catalogue.py for every system up to the bound; exit 0 only when every outcome is the expected one.",
+    )
+    p.add_argument("--theorem", metavar="NAME", help="one theorem (default: all)")
+    p.add_argument("--list", action="store_true", help="list the theorems and stop")
+    p.add_argument("--bound", type=_positive, default=4, metavar="N", help="systems of up to N states (default: 4)")
+    p.add_argument("--horizon", type=_horizon, default=3, metavar="K", help="look-aheads up to K (default: 3)")
+    p.add_argument("--output-dir", default="proofs-out", metavar="DIR",
+                   help="where counterexamples (.json) and unknown queries (.smt2) go (default: proofs-out)")
+    _solver_timeout(p)
+    _json_option(p)
+    p.set_defaults(func=cmd_prove)
 
     p = _subcommand(
         sub, "export", "write a scenario's compiled system as explicit-system JSON",

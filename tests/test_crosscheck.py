@@ -49,7 +49,7 @@ def test_a_mismatch_is_printed_and_exits_1(tmp_path, capsys, monkeypatch):
         """The reference engine with one value changed, to see the report of a mismatch."""
 
         def __init__(self, system):
-            self.inner, self.name = real_make("reference", system), "broken"
+            self.inner, self.name = real_make("reference", system), "broken"  # noqa: F821
 
         def pool(self, state, horizon):
             pool = list(self.inner.pool(state, horizon))
@@ -61,7 +61,8 @@ def test_a_mismatch_is_printed_and_exits_1(tmp_path, capsys, monkeypatch):
         def evaluate(self, state, horizon):
             return self.inner.evaluate(state, horizon)
 
-    monkeypatch.setattr(cli, "make_engine", lambda name, system, timeout=None: OffByOne(system) if name == "broken" else real_make(name, system, timeout=timeout))
+    monkeypatch.setattr(cli, "make_engine", lambda name, system, conventions=None, timeout=None: (
+        OffByOne(system) if name == "broken" else real_make(name, system, conventions, timeout=timeout)))
     out = run_json(capsys, ["crosscheck", str(path), "--engines", "reference,broken", "--json"], code=1)
     (m,) = out["mismatches"]
     assert m["state"] == "s1" and m["type"] == 0 and m["k"] == 0 and set(m["values"]) == {"reference", "broken"}

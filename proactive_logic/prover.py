@@ -1,0 +1,199 @@
+"""The proof kernel (after knuckledragger's): ``prove(theorem, ...)`` returns a
+frozen :class:`Proof` or raises :class:`Refuted` with a countermodel.
+
+A theorem is proved in its scope when the negation of its property is
+unsatisfiable for z3 *and* for cvc5, given the same SMT-LIB query.  A
+countermodel (z3's) becomes an explicit system, is written as explicit-system
+JSON, and is replayed through the reference engine, which must show the same
+violation; one that does not replay is an error, never an answer.  ``unknown``
+from either solver raises :class:`Unknown` after writing the query to an
+``.smt2`` file.
+"""
+
+from __future__ import annotations
+
+import time
+from fractions import Fraction
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import z3
+
+from .conventions import Conventions
+from .eqm import ReferenceEngine
+from .errors import ProactiveError, SolverError
+from .io.explicit_json import write_explicit_system
+from .model import ExplicitSystem
+from .smt_encoding import SmtLibEncoder
+from .symbolic import SymbolicSmtSystem
+
+ACTIONS = ("a", "b")
+
+
+class Context:
+    """What a theorem's property may use: the pool's terms at state 0 (``s``) of a symbolic system."""
+
+    def __init__(self, n: int, horizon: int, conventions: Conventions) -> None:
+        self.n, self.horizon, self.conventions = n, horizon, conventions
+        self.system = SymbolicSmtSystem(n, ACTIONS)
+        self.encoder = SmtLibEncoder(self.system, conventions)
+        self.s = 0
+        self.actions = ACTIONS
+
+    def deg(self, kind: int, action: str, k: int) -> str:
+        return self.encoder.define(self.encoder.opportunity(kind, action, self.s, k)[0], "d")
+
+    def pool(self, horizon: int) -> list[str]:
+        out = [self.deg(0, a, 0) for a in self.actions]
+        out += [self.deg(i, a, k) for k in range(1, horizon + 1) for i in range(1, 7) for a in self.actions]
+        return out
+
+    def max_of(self, terms: list[str]) -> str:
+        best = "0.0"
+        for t in terms:
+            best = self.encoder.define(f"(ite (< {best} {t}) {t} {best})", "x")
+        return best
+
+    def eq(self, horizon: int) -> str:
+        return f"(- 1.0 {self.max_of(self.pool(horizon))})"
+
+    @property
+    def des_s(self) -> str:
+        return self.system.des(self.s)
+
+
+@dataclass(frozen=True)
+class Theorem:
+    name: str
+    statement: str
+    conventions: Conventions
+    expected: str  # "proved" or "refuted"
+    prop: Callable[[Context], str]
+    holds: Callable[[ReferenceEngine, str, int], bool]
+    assumption: Callable[[Context], str] | None = None
+    horizons: str = "each"  # "each": every K <= bound; "zero": K = 0 only; "pairs": K < bound (uses K + 1)
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class Proof:
+    theorem: str
+    scope: str
+    z3: str
+    cvc5: str
+    seconds: float
+
+
+class Refuted(ProactiveError):
+    def __init__(self, theorem: str, scope: str, system: ExplicitSystem, file: Path | None, seconds: float) -> None:
+        super().__init__(theorem)
+        self.theorem, self.scope, self.system, self.file, self.seconds = theorem, scope, system, file, seconds
+
+    def __str__(self) -> str:
+        return f"{self.theorem}: refuted ({self.scope}); counterexample {self.file}"
+
+
+class Unknown(ProactiveError):
+    def __init__(self, theorem: str, solver: str, reason: str, file: Path) -> None:
+        super().__init__(theorem)
+        self.theorem, self.solver, self.reason, self.file = theorem, solver, reason, file
+
+    def __str__(self) -> str:
+        return f"{self.theorem}: {self.solver} says unknown ({self.reason}); query in {self.file}"
+
+
+def query(theorem: Theorem, n: int, horizon: int) -> tuple[str, Context]:
+    """The SMT-LIB query: the symbolic system, the definitions, the negated property."""
+    ctx = Context(n, horizon, theorem.conventions)
+    prop = theorem.prop(ctx)
+    lines = ["(set-logic QF_LRA)", "(set-option :produce-models true)", *ctx.system.declarations(), *ctx.encoder.lines]
+    if theorem.assumption is not None:
+        lines.append(f"(assert {theorem.assumption(ctx)})")
+    lines.append(f"(assert (not {prop}))")
+    lines.append("(check-sat)")
+    return "\n".join(lines) + "\n", ctx
+
+
+def _cvc5(text: str, timeout: float | None) -> str:
+    import cvc5
+
+    tm = cvc5.TermManager()
+    solver = cvc5.Solver(tm)
+    if timeout is not None:
+        solver.setOption("tlimit-per", str(int(timeout * 1000)))
+    symbols = cvc5.SymbolManager(tm)
+    parser = cvc5.InputParser(solver, symbols)
+    parser.setStringInput(cvc5.InputLanguage.SMT_LIB_2_6, text, "query")
+    answer = ""
+    while True:
+        command = parser.nextCommand()
+        if command.isNull():
+            break
+        out = command.invoke(solver, symbols)
+        if out and out.strip():
+            answer = out.strip()
+    return answer
+
+
+def _z3(text: str, timeout: float | None) -> tuple[str, z3.ModelRef | None, str]:
+    solver = z3.Solver()
+    if timeout is not None:
+        solver.set("timeout", int(timeout * 1000))
+    solver.from_string(text)
+    verdict = solver.check()
+    if verdict == z3.sat:
+        return "sat", solver.model(), ""
+    return str(verdict), None, solver.reason_unknown() if verdict == z3.unknown else ""
+
+
+def _value(model: z3.ModelRef) -> Callable[[str], object]:
+    """A countermodel's constants by name (a constant the model leaves free takes false / 0)."""
+    values: dict[str, object] = {}
+    for decl in model.decls():
+        if decl.arity() == 0:
+            v = model[decl]
+            if z3.is_rational_value(v):
+                values[decl.name()] = v.as_fraction()
+            elif z3.is_true(v) or z3.is_false(v):
+                values[decl.name()] = z3.is_true(v)
+
+    def value(name: str) -> object:
+        if name in values:
+            return values[name]
+        return Fraction(0) if name.startswith("des_") else False
+
+    return value
+
+
+def prove(theorem: Theorem, bound: int, max_horizon: int, out_dir: Path, timeout: float | None = None) -> Proof:
+    """Prove ``theorem`` for every system of ``bound`` states (hence of at most that many) and
+    the horizons its ``horizons`` asks for up to ``max_horizon``."""
+    start = time.perf_counter()
+    horizons = {"each": range(0, max_horizon + 1), "zero": [0], "pairs": range(0, max_horizon)}[theorem.horizons]
+    scope = f"N = {bound} states, K {'= 0' if theorem.horizons == 'zero' else '<= ' + str(max_horizon)}, 2 actions"
+    answers = []
+    for horizon in horizons:
+        text, ctx = query(theorem, bound, horizon)
+        z3_answer, model, reason = _z3(text, timeout)
+        cvc5_answer = _cvc5(text, timeout)
+        if "unknown" in (z3_answer, cvc5_answer):
+            out_dir.mkdir(parents=True, exist_ok=True)
+            file = out_dir / f"{theorem.name}-K{horizon}.smt2"
+            file.write_text(text)
+            solver = "z3" if z3_answer == "unknown" else "cvc5"
+            raise Unknown(theorem.name, solver, reason or "no reason given", file)
+        if z3_answer != cvc5_answer:
+            raise SolverError("prove", f"{theorem.name} at K = {horizon}: z3 says {z3_answer}, cvc5 says {cvc5_answer}")
+        if z3_answer == "sat":
+            assert model is not None
+            system = ctx.system.explicit(_value(model), horizon + (1 if theorem.horizons == "pairs" else 0))
+            engine = ReferenceEngine(system, theorem.conventions)
+            if theorem.holds(engine, "x0", horizon):
+                raise SolverError("prove", f"{theorem.name}: the countermodel does not replay in the reference engine (a bug)")
+            out_dir.mkdir(parents=True, exist_ok=True)
+            file = out_dir / f"{theorem.name}.json"
+            write_explicit_system(system, file)
+            raise Refuted(theorem.name, f"{scope}, at K = {horizon}", system, file, time.perf_counter() - start)
+        answers.append(z3_answer)
+    return Proof(theorem.name, scope, "unsat" if answers else "-", "unsat" if answers else "-", time.perf_counter() - start)

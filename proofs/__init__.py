@@ -1,0 +1,1 @@
+"""The theorem catalogue, importable as ``proactive_logic.proofs``."""
