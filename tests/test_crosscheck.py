@@ -49,7 +49,7 @@ def test_a_mismatch_is_printed_and_exits_1(tmp_path, capsys, monkeypatch):
         """The reference engine with one value changed, to see the report of a mismatch."""
 
         def __init__(self, system):
-            self.inner, self.name = real_make("reference", system), "broken"  # noqa: F821
+            self.inner, self.name = real_make("reference", system), "broken"
 
         def pool(self, state, horizon):
             pool = list(self.inner.pool(state, horizon))
