@@ -42,8 +42,12 @@ def _s(text: str) -> str:
     return str(clingo.String(text))
 
 
-def explicit_facts(system: ExplicitSystem, current: Iterable[str]) -> str:
-    d = system.des_denominator()
+def explicit_facts(system: ExplicitSystem, current: Iterable[str], denominator: int | None = None) -> str:
+    """Facts for ``eqm.lp``; Des is scaled by ``denominator`` (default: the system's own),
+    which must be a multiple of every Des value's denominator."""
+    d = denominator or system.des_denominator()
+    if d % system.des_denominator():
+        raise ValueError(f"{d} is not a common denominator of the system's Des values")
     lines = []
     for name, state in system.states.items():
         lines.append(f"state({_s(name)}). des({_s(name)},{state.des.numerator * (d // state.des.denominator)}).")
@@ -207,12 +211,12 @@ class AspEngine:
         else:
             system = self.system
             if isinstance(system, ExplicitSystem) and len(states) == len(system.states):
-                facts = explicit_facts(system, states)
+                facts = explicit_facts(system, states, self.denominator)
                 names = {s: s for s in states}
             else:  # the slice EqM needs at these states (the whole system when all are evaluated)
                 labels = {s: f"x{i}" for i, s in enumerate(states)}
                 sliced = explicit_slice(system, states, horizon, labels)
-                facts = explicit_facts(sliced, [labels[s] for s in states])
+                facts = explicit_facts(sliced, [labels[s] for s in states], self.denominator)
                 names = {v: k for k, v in labels.items()}
             symbols = self._solve(["asp/eqm.lp"], facts, horizon)
         found = self._cache[key] = self._read(symbols, names)

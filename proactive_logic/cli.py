@@ -183,7 +183,7 @@ def cmd_export_facts(args: argparse.Namespace) -> int:
             current = [args.state] if args.state else list(system.states)
             if args.state:
                 loaded.state(args.state)
-        facts = explicit_facts(system, current)
+        facts = explicit_facts(system, current, d)  # scaled by the whole model's denominator, as the header says
         programs = "encodings/asp/eqm.lp"
     header = (f"% proactive-logic facts for {programs}, from {loaded.source}\n"
               f"% run: python -m clingo {programs} {args.output} -c horizon={horizon} -c den={d}\n")

@@ -80,6 +80,12 @@ class InputError(ProactiveError, ValueError):
         return cls(file, place or None, error.problem)
 
 
+class UnsupportedInput(InputError):
+    """Well-formed input using a feature proactive-logic or its planner does not support."""
+
+    exit_code = ExitCode.UNSUPPORTED
+
+
 class SolverError(ProactiveError, RuntimeError):
     """A planner or solver failed; never read as "no plan" or "no opportunity"."""
 

@@ -69,6 +69,7 @@ def _literals(expr, pddl: PddlModel) -> list[Literal]:
 
 def read_goals(path: str | Path, pddl: PddlModel) -> tuple[Goal, ...]:
     goals = []
+    seen: dict[str, int] = {}
     for number, line in enumerate(read_text(path).splitlines(), 1):
         text = line.strip()
         if not text or text.startswith(";"):
@@ -77,7 +78,11 @@ def read_goals(path: str | Path, pddl: PddlModel) -> tuple[Goal, ...]:
             literals = _literals(_sexp(text), pddl)
         except ValueError as error:
             raise InputError(str(path), f"line {number}", f"bad goal {text!r}: {error}") from None
-        goals.append(Goal(" ".join(_TOKEN.findall(text)).replace("( ", "(").replace(" )", ")"), tuple(literals)))
+        name = " ".join(_TOKEN.findall(text)).replace("( ", "(").replace(" )", ")")
+        if name in seen:
+            raise InputError(str(path), f"line {number}", f"goal {name} is already on line {seen[name]}")
+        seen[name] = number
+        goals.append(Goal(name, tuple(literals)))
     if not goals:
         raise InputError(str(path), None, "no goals")
     return tuple(goals)

@@ -130,3 +130,19 @@ def test_export_facts_runs_with_the_plain_clingo_application(tmp_path, capsys):
     values = clingo_values(["encodings/asp/factored.lp", "encodings/asp/eqm.lp"], factored, 2, 100)
     assert 'opp(5,"warn",r,2,100,100)' in values and "eq(r,0)" in values
     capsys.readouterr()
+
+
+def test_asp_scales_a_slice_by_the_whole_models_denominator(tmp_path, capsys):
+    # s0's slice has Des values in tenths only; the model's denominator (30) comes from s9, out of reach
+    text = SMALL.replace('"des": "1/3"', '"des": "3/10"').replace('"s2": {"atoms": [], "des": "7/10"}',
+                                                                    '"s2": {"atoms": [], "des": "7/10"}, "s9": {"atoms": ["z"], "des": "1/3"}')
+    path = tmp_path / "s.json"
+    path.write_text(text)
+    system = parse_explicit_system(text)
+    assert system.des_denominator() == 30
+    ref = run_json(capsys, ["opps", str(path), "--state", "s0", "--horizon", "1", "--json"])
+    asp = run_json(capsys, ["opps", str(path), "--state", "s0", "--horizon", "1", "--json", "--engine", "asp"])
+    assert ref["opportunities"] == asp["opportunities"] and ref["eq"] == asp["eq"]
+    facts = tmp_path / "s.lp"
+    assert main(["export-facts", str(HIKING), "--state", "s0", "--horizon", "0", "-o", str(facts)]) == 0
+    assert "-c den=100" in facts.read_text().splitlines()[1]

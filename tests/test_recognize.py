@@ -63,7 +63,8 @@ def one_line_error(capsys, argv, code, *expected):
      ("(eaten bread)\n", ["line 1", "unknown predicate 'eaten'"]),
      ("(and (taken bread)\n", ["line 1", "missing ')'"]),
      ("(or (taken bread) (taken jam))\n", ["line 1", "unsupported expression"]),
-     ("; nothing\n", ["no goals"])],
+     ("; nothing\n", ["no goals"]),
+     ("(taken bread)\n(taken  bread)\n", ["line 2", "already on line 1"])],
 )
 def test_bad_goals(tmp_path, capsys, content, expected):
     goals = tmp_path / "goals.txt"
@@ -130,3 +131,13 @@ def test_broken_and_missing_planner_binary(broken_fast_downward):
 
 def test_run_reports_planner_failures_too(capsys):
     one_line_error(capsys, ["run", "--mode", "hirr", "--planner-timeout", "0.001"], 4, "--planner-timeout")
+
+
+def test_numeric_fluents_are_unsupported_not_bad_input(tmp_path, capsys):
+    domain = tmp_path / "domain.pddl"
+    text = (BREAKFAST / "domain.pddl").read_text()
+    text = text.replace("(:action take ", "(:functions (cost))\n  (:action take ").replace(
+        ":effect (taken ?f))", ":effect (and (taken ?f) (increase (cost) 1)))").replace(
+        ":requirements :strips", ":requirements :strips :numeric-fluents")
+    domain.write_text(text)
+    one_line_error(capsys, args(domain=domain), 5, "numeric fluents are not supported")

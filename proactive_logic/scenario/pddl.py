@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
-from ..errors import InputError
+from ..errors import InputError, UnsupportedInput
 from .atoms import ground_text, split_atom
 
 StateTest = Callable[[frozenset[str]], bool]
@@ -73,7 +73,8 @@ class PddlModel:
         self.predicates: dict[str, tuple[str, ...]] = {}
         for fluent in self.problem.fluents:
             if not fluent.type.is_bool_type():
-                raise InputError(self.domain_file, f"predicate {fluent.name}", "only Boolean predicates are supported")
+                raise UnsupportedInput(self.domain_file, f"function {fluent.name}",
+                                       "numeric fluents are not supported (only Boolean predicates)")
             self.predicates[fluent.name] = tuple(str(p.type) for p in fluent.signature)
         self.objects: dict[str, str] = {o.name: str(o.type) for o in self.problem.all_objects}
         self._by_type: dict[str, tuple[str, ...]] = {}
@@ -173,7 +174,7 @@ class PddlModel:
                     target = add if effect.value.is_true() else delete
                     target.append((test, self._atom_of(effect.fluent, binding)))
             except (ValueError, KeyError) as error:
-                raise InputError(self.domain_file, f"action {action_name}", f"unsupported PDDL: {error}") from None
+                raise UnsupportedInput(self.domain_file, f"action {action_name}", f"unsupported PDDL: {error}") from None
             conditional = any(e.is_conditional() for e in action.effects)
             instances.append(GroundAction(action_name, tuple(values), pre, tuple(add), tuple(delete), conditional))
         found = self._grounded[action_name] = tuple(instances)
