@@ -86,7 +86,7 @@ def factored_facts(system: ScenarioSystem, state) -> str:
         for binding in _bindings(rule.condition, sc.pddl):
             n += 1
             f = f"f{n}"
-            lines.append(f"frule({f}).")
+            lines.append(f"frule({f}). findex({f},{n}).")
             if rule.at is not None:
                 lines.extend(f"fat({f},{t})." for t in sorted(rule.at))
             for lit in rule.condition.literals:
@@ -96,6 +96,7 @@ def factored_facts(system: ScenarioSystem, state) -> str:
                 lines.append(f"fbranch({f},{j}).")
                 lines.extend(f"fadd({f},{j},{_s(a)})." for a in sorted(add))
                 lines.extend(f"fdel({f},{j},{_s(a)})." for a in sorted(delete))
+    lines.append(f"ninstances({n}).")
     if sc.clock is not None:
         c = sc.clock
         lines.append("clocked.")

@@ -117,3 +117,18 @@ def test_both_asp_encodings_agree_on_hiking(hiking, name):
     explicit, factored = AspEngine(hiking.system), AspEngine(hiking.system, encoding_name="factored")
     same_values(explicit, factored, hiking.state(name), 2)
     same_values(ReferenceEngine(hiking.system), factored, hiking.state(name), 2)
+
+
+@pytest.mark.parametrize("horizon", [0, 1, 2, 3])
+def test_factored_encoding_on_a_scenario_without_clock_and_with_variables(tmp_path, horizon):
+    from test_scenario import toy
+
+    loaded = toy(tmp_path, combine="product", more_states='dead = { atoms = ["broken(a)", "broken(b)"] }\nx = { atoms = ["broken(a)"] }')
+    reference, factored = ReferenceEngine(loaded.system), AspEngine(loaded.system, encoding_name="factored")
+    for name in ("init", "dead", "x"):
+        same_values(reference, factored, loaded.state(name), horizon)
+
+
+@pytest.mark.parametrize("horizon", [3, 4])
+def test_factored_encoding_grows_gently_with_k(hiking, horizon):
+    same_values(ReferenceEngine(hiking.system), AspEngine(hiking.system, encoding_name="factored"), hiking.state("s0"), horizon)

@@ -9,7 +9,8 @@
 %%%
 %%% Input (facts; atoms are strings such as "gathered(backpack)"):
 %%%   init(X)                     X holds in the current state
-%%%   frule(F)                    a ground free-run rule instance F
+%%%   frule(F), findex(F,I)       a ground free-run rule instance F, the I-th (1..N)
+%%%   ninstances(N)               the number N of rule instances
 %%%   fat(F,T)                    F fires only at time T (none: at any time)
 %%%   fpos(F,X) / fneg(F,X)       its condition: X holds / X does not hold
 %%%   fbranch(F,J)                its branches J
@@ -37,7 +38,7 @@
 #defined clocked/0. #defined clock_at/2. #defined tick/2. #defined clock_end/1.
 #defined ppos/3. #defined pneg/3. #defined oadd/3. #defined odel/3.
 #defined dpos/3. #defined dneg/3. #defined dinst/2. #defined tstate/1. #defined tatom/2. #defined tval/2.
-#defined frule/1. #defined drule/1. #defined dval/2.
+#defined frule/1. #defined drule/1. #defined dval/2. #defined findex/2.
 
 current(r).
 holds(r,X) :- init(X).
@@ -49,34 +50,56 @@ node(r,0,main).
 
 expand(S) :- node(S,D,K), K != leaf, D < horizon.
 time_of(S,T) :- expand(S), holds(S,X), clock_at(T,X).
-ended(S) :- time_of(S,T), clock_end(T).
-timed(F) :- fat(F,_).
-time_ok(S,F) :- expand(S), frule(F), not timed(F).
-time_ok(S,F) :- expand(S), fat(F,T), time_of(S,T).
-fires(S,F) :- expand(S), not ended(S), time_ok(S,F),
-              holds(S,X) : fpos(F,X); not holds(S,X) : fneg(F,X).
+live(S) :- expand(S), not clocked.
+live(S) :- time_of(S,T), clock_end(E), T < E.
 
-% index the firings of S: 0, 1, ...; build every choice of one branch per firing
-fidx(S,F,N) :- fires(S,F), N = #count{ G : fires(S,G), G < F }.
-nfires(S,N) :- expand(S), not ended(S), N = #count{ F : fires(S,F) }.
-moves(S) :- nfires(S,N), N > 0.
-moves(S) :- nfires(S,_), clocked.
-pre(S,0,nil) :- moves(S).
-pre(S,N+1,c(P,J)) :- pre(S,N,P), fidx(S,F,N), fbranch(F,J).
-full(S,P) :- pre(S,N,P), nfires(S,N).
+% Everything below is positive in the states' atoms (the complement nholds is
+% derived, not negated), so that clingo's grounder instantiates the successors
+% exactly instead of over-approximating a recursion through negation.
+universe(X) :- init(X).
+universe(X) :- fpos(_,X).  universe(X) :- fneg(_,X).
+universe(X) :- fadd(_,_,X). universe(X) :- fdel(_,_,X).
+universe(X) :- clock_at(_,X).
+universe(X) :- oadd(_,_,X). universe(X) :- odel(_,_,X).
+universe(X) :- ppos(_,_,X). universe(X) :- pneg(_,_,X).
+universe(X) :- dpos(_,_,X). universe(X) :- dneg(_,_,X). universe(X) :- tatom(_,X).
+nholds(r,X) :- universe(X), not init(X).
+
+timed(F) :- fat(F,_).
+fires(S,F) :- live(S), frule(F), not timed(F), holds(S,X) : fpos(F,X); nholds(S,X) : fneg(F,X).
+fires(S,F) :- live(S), fat(F,T), time_of(S,T), holds(S,X) : fpos(F,X); nholds(S,X) : fneg(F,X).
+idle(S,F) :- live(S), frule(F), fpos(F,X), nholds(S,X).
+idle(S,F) :- live(S), frule(F), fneg(F,X), holds(S,X).
+idle(S,F) :- live(S), timed(F), time_of(S,T), not fat(F,T).
+
+% every choice of one branch per firing rule instance, in the instances' order (findex)
+pre(S,0,nil,0) :- live(S).
+pre(S,I,c(P,J),1) :- pre(S,I-1,P,_), findex(F,I), fires(S,F), fbranch(F,J).
+pre(S,I,c(P,none),B) :- pre(S,I-1,P,B), findex(F,I), idle(S,F).
+full(S,P) :- pre(S,N,P,1), ninstances(N).
+full(S,P) :- pre(S,N,P,0), ninstances(N), clocked.
 
 % the picks of a full choice P
 on(S,P,P) :- full(S,P).
 on(S,P,Q) :- on(S,P,c(Q,_)).
-pick(S,P,F,J) :- on(S,P,c(Q,J)), pre(S,N+1,c(Q,J)), fidx(S,F,N).
-del(S,P,X) :- pick(S,P,F,J), fdel(F,J,X).
-del(S,P,X) :- full(S,P), time_of(S,T), clock_at(T,X).
+pick(S,P,F,J) :- on(S,P,c(Q,J)), J != none, pre(S,I,c(Q,J),_), findex(F,I).
 add(S,P,X) :- pick(S,P,F,J), fadd(F,J,X).
 add(S,P,X) :- full(S,P), time_of(S,T), tick(T,X).
 
+% along a choice: the atoms of S no pick deletes (kept), the atoms no pick adds (unadded)
+clock_atom(X) :- clock_at(_,X).
+kept(S,0,nil,X) :- live(S), holds(S,X), not clock_atom(X).
+kept(S,I,c(P,J),X) :- kept(S,I-1,P,X), findex(F,I), fires(S,F), fbranch(F,J), not fdel(F,J,X).
+kept(S,I,c(P,none),X) :- kept(S,I-1,P,X), findex(F,I), idle(S,F).
+unadded(S,0,nil,X) :- live(S), universe(X), not new_clock(S,X).
+new_clock(S,X) :- live(S), time_of(S,T), tick(T,X).
+unadded(S,I,c(P,J),X) :- unadded(S,I-1,P,X), findex(F,I), fires(S,F), fbranch(F,J), not fadd(F,J,X).
+unadded(S,I,c(P,none),X) :- unadded(S,I-1,P,X), findex(F,I), idle(S,F).
+
 % deletes first, then adds (as in PDDL)
-holds(n(S,P),X) :- full(S,P), holds(S,X), not del(S,P,X).
+holds(n(S,P),X) :- full(S,P), kept(S,N,P,X), ninstances(N).
 holds(n(S,P),X) :- add(S,P,X).
+nholds(n(S,P),X) :- full(S,P), unadded(S,N,P,X), ninstances(N), not holds(n(S,P),X).
 free(S,n(S,P)) :- full(S,P).
 node(n(S,P),D+1,K) :- node(S,D,K), full(S,P).
 
@@ -85,10 +108,12 @@ node(n(S,P),D+1,K) :- node(S,D,K), full(S,P).
 %%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%
 
 acts(S) :- node(S,_,main).
-app(A,S) :- acts(S), pclause(A,C), holds(S,X) : ppos(A,C,X); not holds(S,X) : pneg(A,C,X).
+app(A,S) :- acts(S), pclause(A,C), holds(S,X) : ppos(A,C,X); nholds(S,X) : pneg(A,C,X).
 result(A,S,a(S,A,O)) :- app(A,S), outcome(A,O).
 holds(a(S,A,O),X) :- result(A,S,a(S,A,O)), holds(S,X), not odel(A,O,X).
 holds(a(S,A,O),X) :- result(A,S,a(S,A,O)), oadd(A,O,X).
+nholds(a(S,A,O),X) :- result(A,S,a(S,A,O)), nholds(S,X), not oadd(A,O,X).
+nholds(a(S,A,O),X) :- result(A,S,a(S,A,O)), odel(A,O,X), not oadd(A,O,X).
 node(a(r,A,O),0,res) :- result(A,r,a(r,A,O)).
 node(a(S,A,O),D,leaf) :- result(A,S,a(S,A,O)), node(S,D,main), S != r.
 
