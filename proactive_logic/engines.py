@@ -4,7 +4,7 @@ Opp_i(a, s, k) of the pool with its benefit term) and ``evaluate(state, K)``."""
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import Iterable, Protocol
 
 from .conventions import DEFAULT, Conventions
 from .eqm import Evaluation, Opportunity, ReferenceEngine
@@ -18,7 +18,7 @@ ENGINE_NAMES = ("reference", "asp", "asp-factored", "smt")
 class Engine(Protocol):
     name: str
 
-    def pool(self, state: StateKey, horizon: int) -> list[Opportunity] | object: ...
+    def pool(self, state: StateKey, horizon: int) -> Iterable[Opportunity]: ...
 
     def evaluate(self, state: StateKey, horizon: int) -> Evaluation: ...
 

@@ -20,9 +20,6 @@ from typing import Protocol, Sequence
 from .conventions import DEFAULT, INAPPLICABLE_BENEFIT, Conventions, DeadEnd
 from .model import ExplicitSystem
 
-Cond = "bool | str"
-
-
 def real(value: Fraction) -> str:
     value = Fraction(value)
     text = f"{abs(value.numerator)}.0" if value.denominator == 1 else f"(/ {abs(value.numerator)}.0 {value.denominator}.0)"
