@@ -25,6 +25,7 @@ from typing import Iterable, Iterator
 
 from .conventions import DEFAULT, INAPPLICABLE_BENEFIT, Conventions, DeadEnd
 from .eqm import Evaluation, Opportunity, evaluation_from_pool
+from .exact import scale
 from .errors import SolverError, SolverTimeout, SolverUnsupported
 from .model import DynamicSystem, ExplicitSystem, StateKey
 from .resources import encoding
@@ -50,7 +51,7 @@ def explicit_facts(system: ExplicitSystem, current: Iterable[str], denominator: 
         raise ValueError(f"{d} is not a common denominator of the system's Des values")
     lines = []
     for name, state in system.states.items():
-        lines.append(f"state({_s(name)}). des({_s(name)},{state.des.numerator * (d // state.des.denominator)}).")
+        lines.append(f"state({_s(name)}). des({_s(name)},{scale(state.des, d)}).")
     for source, targets in system.free_run.items():
         lines.extend(f"free({_s(source)},{_s(t)})." for t in sorted(targets))
     for action in system.actions:
@@ -79,7 +80,10 @@ def factored_facts(system: ScenarioSystem, state) -> str:
     """The scenario as facts for ``factored.lp``, with ``state`` as the current state."""
     sc = system.scenario
     d = system.des_denominator()
-    scaled = lambda v: v.numerator * (d // v.denominator)  # noqa: E731
+
+    def scaled(v):
+        return scale(v, d)
+
     lines = [f"init({_s(a)})." for a in sorted(state)]
     n = 0
     for rule in sc.free_run:
@@ -163,7 +167,10 @@ class AspEngine:
         limit = d * d if (isinstance(self.system, ScenarioSystem) and self.system.scenario.desirability.combine == "product") else 2 * d
         if limit > CLINGO_MAX_INT:
             raise SolverUnsupported(self.name, f"the Des denominator {d} is too large for clingo's 32-bit integers")
-        scaled = lambda v: int(Fraction(v) * d)  # noqa: E731
+
+        def scaled(v):
+            return scale(v, d)
+
         return ["-c", f"horizon={horizon}", "-c", f"den={d}", "-c", f"sup_empty={scaled(c.sup_empty)}",
                 "-c", f"inf_empty={scaled(c.inf_empty)}", "-c", f"inapplicable={scaled(INAPPLICABLE_BENEFIT)}",
                 "-c", f"stutter={1 if c.dead_end is DeadEnd.STUTTER else 0}"]

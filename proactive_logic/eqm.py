@@ -24,7 +24,7 @@ from typing import Iterable, Iterator
 
 from .conventions import DEFAULT, INAPPLICABLE_BENEFIT, Conventions, DeadEnd, pool_indices
 from .errors import ModelError
-from .exact import ONE
+from .exact import ONE, scale
 from .model import ActionName, DynamicSystem, StateKey
 
 
@@ -84,14 +84,10 @@ class ReferenceEngine:
         self._future_undes: dict[tuple[StateKey, int], list[tuple[StateKey, int]]] = {}
 
     def _scaled(self, value: Fraction, what: str) -> int:
-        value = Fraction(value)
-        factor, rest = divmod(self.denominator, value.denominator)
-        if rest == 0:
-            return value.numerator * factor
-        scaled = value * self.denominator
-        if scaled.denominator != 1:
-            raise ModelError(what, f"{value} is not a multiple of 1/{self.denominator}, the system's Des denominator")
-        return int(scaled)
+        try:
+            return scale(value, self.denominator)
+        except ValueError as error:
+            raise ModelError(what, f"{error}, the system's Des denominator") from None
 
     def _fraction(self, value: int) -> Fraction:
         return Fraction(value, self.denominator)
@@ -100,11 +96,7 @@ class ReferenceEngine:
     def _des_int(self, state: StateKey) -> int:
         value = self._des.get(state)
         if value is None:
-            des = self.system.des(state)
-            factor, rest = divmod(self.denominator, des.denominator)
-            if rest:
-                self._scaled(des, f"Des({self.system.label(state)})")  # raises
-            value = self._des[state] = des.numerator * factor
+            value = self._des[state] = self._scaled(self.system.des(state), f"Des({self.system.label(state)})")
         return value
 
     def des(self, state: StateKey) -> Fraction:

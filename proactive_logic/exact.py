@@ -50,6 +50,15 @@ def parse_degree(value: object) -> Fraction:
     return degree
 
 
+def scale(value: Fraction, denominator: int) -> int:
+    """``value * denominator`` as an integer; ``ValueError`` when it is not one."""
+    value = Fraction(value)
+    factor, rest = divmod(denominator, value.denominator)
+    if rest:
+        raise ValueError(f"{format_degree(value)} is not a multiple of 1/{denominator}")
+    return value.numerator * factor
+
+
 def format_degree(value: Fraction) -> str:
     """The shortest exact text of ``value``: ``"0.4"``, ``"1"``, ``"1/3"``."""
     value = Fraction(value)

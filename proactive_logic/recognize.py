@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
+from typing import Iterator
 
 from .errors import InputError
 from .hirr import recognize
@@ -67,13 +68,18 @@ def _literals(expr, pddl: PddlModel) -> list[Literal]:
     return [Literal(atom, True)]
 
 
+def _entries(path: str | Path) -> Iterator[tuple[int, str]]:
+    """(line number, text) of the file's lines that are neither blank nor comments."""
+    for number, line in enumerate(read_text(path).splitlines(), 1):
+        text = line.strip()
+        if text and not text.startswith(";"):
+            yield number, text
+
+
 def read_goals(path: str | Path, pddl: PddlModel) -> tuple[Goal, ...]:
     goals = []
     seen: dict[str, int] = {}
-    for number, line in enumerate(read_text(path).splitlines(), 1):
-        text = line.strip()
-        if not text or text.startswith(";"):
-            continue
+    for number, text in _entries(path):
         try:
             literals = _literals(_sexp(text), pddl)
         except ValueError as error:
@@ -99,10 +105,7 @@ def _ground_action(text: str) -> tuple[str, tuple[str, ...]]:
 
 def apply_observations(path: str | Path, pddl: PddlModel) -> frozenset[str]:
     state = pddl.initial_atoms
-    for number, line in enumerate(read_text(path).splitlines(), 1):
-        text = line.strip()
-        if not text or text.startswith(";"):
-            continue
+    for number, text in _entries(path):
         try:
             name, args = _ground_action(text.lower())
         except ValueError as error:

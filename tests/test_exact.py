@@ -38,3 +38,11 @@ def test_parse_fraction_allows_out_of_range():
 def test_format_decimal_marks_rounding():
     assert format_decimal(Fraction(1, 3)) == "~0.333"
     assert format_decimal(Fraction(2, 5)) == "0.4"
+
+
+def test_scale_to_a_common_denominator():
+    from proactive_logic.exact import scale
+
+    assert scale(Fraction(3, 5), 100) == 60 and scale(Fraction(1), 7) == 7
+    with pytest.raises(ValueError, match="not a multiple of 1/10"):
+        scale(Fraction(1, 3), 10)
