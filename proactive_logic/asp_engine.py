@@ -19,14 +19,15 @@ an interrupted solve or a timeout raises; it is never read as "no opportunity".
 from __future__ import annotations
 
 import itertools
-import time
 from fractions import Fraction
 from typing import Iterable, Iterator
 
 from .conventions import DEFAULT, INAPPLICABLE_BENEFIT, Conventions, DeadEnd
 from .eqm import Evaluation, Opportunity, evaluation_from_pool
 from .exact import scale
-from .errors import SolverError, SolverTimeout, SolverUnsupported
+from . import clingo_run
+from .clingo_run import Deadline
+from .errors import SolverError, SolverUnsupported
 from .model import DynamicSystem, ExplicitSystem, StateKey
 from .resources import encoding
 from .scenario.atoms import Condition, split_atom
@@ -176,34 +177,20 @@ class AspEngine:
                 "-c", f"stutter={1 if c.dead_end is DeadEnd.STUTTER else 0}"]
 
     def _solve(self, programs: list[str], facts: str, horizon: int):
-        import clingo
-
-        start = time.perf_counter()
-        messages: list[str] = []
-        control = clingo.Control(self._constants(horizon) + ["--warn=none"], logger=lambda code, msg: messages.append(msg),
-                                 message_limit=20)
+        engine = f"{self.name} (clingo)"
+        deadline = Deadline(self.timeout, engine)
+        ctl, messages = clingo_run.control(self._constants(horizon), engine)
         try:
             for program in programs:
-                control.load(str(encoding(program)))
-            control.add("base", [], facts)
-            control.ground([("base", [])])
+                ctl.load(str(encoding(program)))
+            ctl.add("base", [], facts)
+            ctl.ground([("base", [])])
         except RuntimeError as error:
-            detail = " ".join(" ".join(messages).split()) or str(error)
-            raise SolverError(f"{self.name} (clingo)", f"grounding failed: {detail}") from None
-        remaining = None if self.timeout is None else self.timeout - (time.perf_counter() - start)
-        if remaining is not None and remaining <= 0:
-            raise SolverTimeout(f"{self.name} (clingo)", f"grounding took longer than {self.timeout:g} s (--solver-timeout)")
+            raise clingo_run.grounding_failed(engine, messages, error) from None
         models: list = []
-        with control.solve(on_model=lambda m: models.append(m.symbols(shown=True)), async_=True) as handle:
-            finished = handle.wait(remaining) if remaining is not None else handle.wait()
-            if not finished:
-                handle.cancel()
-                raise SolverTimeout(f"{self.name} (clingo)", f"no answer within {self.timeout:g} s (--solver-timeout)")
-            result = handle.get()
-        if result.interrupted:
-            raise SolverError(f"{self.name} (clingo)", "the solve was interrupted")
-        if not result.satisfiable or len(models) != 1:
-            raise SolverError(f"{self.name} (clingo)", f"expected exactly one answer set, got {len(models)}")
+        satisfiable = clingo_run.solve(ctl, deadline, lambda m: models.append(m.symbols(shown=True)))
+        if not satisfiable or len(models) != 1:
+            raise SolverError(engine, f"expected exactly one answer set, got {len(models)}")
         return models[0]
 
     def _results(self, states: tuple, horizon: int) -> dict:

@@ -24,6 +24,8 @@ from .planner import DEFAULT_PLANNER, DEFAULT_TIMEOUT
 from .recognize import recognize_files
 from .report import decision_table, evaluation_json, evaluation_table, step_json
 from .reproduce import reproduce, reproduction_table
+from .loop.closed_loop import POLICIES
+from .resources import builtin_scenario
 from .scenario.system import ScenarioSystem, explicit_slice
 
 ENGINES = ("reference", "asp", "smt")
@@ -158,6 +160,90 @@ def cmd_crosscheck(args: argparse.Namespace) -> int:
     return ExitCode.NEGATIVE if report.mismatches else ExitCode.OK
 
 
+def cmd_check(args: argparse.Namespace) -> int:
+    from .loop.check import check, check_vocabulary, mentions_intention
+    from .loop.closed_loop import POLICIES, Policy, loop_of
+    from .loop.properties import PROPERTIES_FILE, read_properties
+    from .loop.report import trace_json, verdict_json, verdict_line, counterexample_table
+    from .ltlf.syntax import parse
+
+    loaded = load(args.system if args.system is not None else builtin_scenario())
+    for option, value in (("--trace-out", args.trace_out), ("--facts-out", args.facts_out)):
+        if value and args.all:
+            raise InputError(None, option, "works with one --property, not with --all")
+    if args.property is not None and args.policy is None:
+        raise InputError(None, "--policy", "give the policy whose loop --property is checked on")
+    start_name = args.state or (loaded.scenario.initial if loaded.scenario else None)
+    if start_name is None:
+        raise InputError(loaded.source, "--state", "give the start state with --state (this system has no initial state)")
+    start = loaded.state(start_name)
+    system = loaded.system
+    engine = _engine(loaded, args)
+    pipeline = _pipeline(loaded, args) if loaded.scenario is not None else None
+
+    def loop_for(policy: str, lookahead: int | None, formula):
+        K = loaded.horizon if lookahead is None else lookahead
+        return loop_of(loaded, Policy(policy, K), engine, pipeline, mentions_intention(formula), _conventions(args))
+
+    if args.property is not None:
+        formula = parse(args.property)
+        loop = loop_for(args.policy, args.lookahead, formula)
+        check_vocabulary(formula, loop, (None, "--property"))
+        verdict = check(loop, start, formula, args.horizon, args.checker, args.solver_timeout)
+        if args.facts_out:
+            from .loop.asp_check import loop_facts
+            from .loop.graph import explore
+
+            facts, _, den = loop_facts(explore(loop, start, args.horizon), formula)
+            H = verdict.horizon
+            write_atomically(args.facts_out, f"% proactive-logic loop facts for encodings/asp/loop.lp: {formula}\n"
+                                             f"% policy {verdict.policy}, K = {verdict.lookahead}, from {start_name}; "
+                                             f"values over den = {den}\n"
+                                             f"% run: python -m proactive_logic.loop.asp_check {args.facts_out} {H}\n" + facts)
+            print(f"wrote {args.facts_out}", file=sys.stderr)
+        if args.trace_out and not verdict.holds:
+            write_atomically(args.trace_out, json.dumps(trace_json(system, verdict, loaded.source, start_name), indent=2) + "\n")
+        if args.json:
+            _print_json(verdict_json(system, verdict, loaded.source, start_name))
+        else:
+            print(verdict_line(verdict, start_name))
+            if verdict.counterexample is not None:
+                print(counterexample_table(system, verdict.counterexample))
+        if args.trace_out:
+            print(f"wrote {args.trace_out}" if not verdict.holds else f"no counterexample; {args.trace_out} not written",
+                  file=sys.stderr)
+        return ExitCode.OK if verdict.holds else ExitCode.NEGATIVE
+
+    file = Path(args.properties) if args.properties else Path(loaded.scenario.directory if loaded.scenario else ".") / PROPERTIES_FILE
+    properties = read_properties(file)
+    jobs = []
+    for prop in properties:
+        for e in prop.expectations:
+            if args.policy is None or e.policy == args.policy:
+                loop = loop_for(e.policy, e.lookahead if args.lookahead is None else args.lookahead, prop.formula)
+                check_vocabulary(prop.formula, loop, (str(file), prop.place))
+                jobs.append((prop, e, loop))
+    rows, records, ok = [], [], True
+    for prop, e, loop in jobs:
+        horizon = args.horizon if args.horizon is not None else e.horizon
+        verdict = check(loop, start, prop.formula, horizon, args.checker, args.solver_timeout)
+        good = verdict.word == e.outcome
+        ok = ok and good
+        records.append({"property": prop.name, "says": prop.says, "expected": e.outcome, "as_expected": good,
+                        **verdict_json(system, verdict, loaded.source, start_name)})
+        rows.append([prop.name, verdict.policy, str(verdict.lookahead), str(verdict.horizon),
+                     verdict.word + ("" if good else f" (EXPECTED {e.outcome.upper()})"), str(verdict.traces),
+                     str(verdict.states), f"{verdict.seconds:.2f} s"])
+    if args.json:
+        _print_json({"source": loaded.source, "properties": str(file), "start": start_name, "checks": records,
+                     "all_as_expected": ok})
+    else:
+        print(f"{file}: {len(properties)} properties, {len(records)} checks from {start_name}")
+        print(render(["property", "policy", "K", "H", "verdict", "traces", "states", "time"], rows))
+        print("all as expected" if ok else "NOT ALL AS EXPECTED")
+    return ExitCode.OK if ok else ExitCode.NEGATIVE
+
+
 def cmd_export_facts(args: argparse.Namespace) -> int:
     from .asp_engine import explicit_facts, factored_facts
 
@@ -269,9 +355,17 @@ EXAMPLES = {
     "export-facts": ["proactive export-facts examples/hiking -o hiking-facts.lp",
                      "proactive export-facts examples/hiking --encoding factored --state s2.0 -o s20.lp"],
     "export": ["proactive export examples/hiking -o hiking.json"],
+    "check": [
+        "proactive check --policy eqm --property '!(!did(warn) U (outside(user) & current_weather(hail)))'",
+        "proactive check examples/hiking --policy none --property 'G !(outside(user) & current_weather(hail))' "
+        "--trace-out hail.json   # violated: exit 1",
+        "proactive check examples/hiking --policy eqm --lookahead 1 --horizon 3 --property 'G des >= 0.5' --json",
+        "proactive check examples/hiking --all --checker explicit",
+    ],
     "prove": ["proactive prove --theorem k-zero-is-opp0", "proactive prove --theorem desirable-state-in-equilibrium --json"],
 }
-"""The examples shown by each subcommand's --help (a test runs every one)."""
+"""The examples shown by each subcommand's --help (a test runs every one; ``# exit N``
+marks an example whose answer is another exit code than 0)."""
 
 
 def _subcommand(sub, name: str, help: str, description: str) -> argparse.ArgumentParser:
@@ -407,6 +501,38 @@ def build_parser() -> argparse.ArgumentParser:
     _solver_timeout(p)
     _json_option(p)
     p.set_defaults(func=cmd_crosscheck)
+
+    p = _subcommand(
+        sub, "check", "LTLf properties of the closed loop, checked on every trace, with counterexamples",
+        "Whether a property holds on every trace of the closed loop (policy, free-run, the human ignoring "
+        "messages) from the start state, up to the horizon; a violation comes with a counterexample trace, "
+        "replayed by the reference simulator. The language and the loop: docs/properties.md.",
+    )
+    p.add_argument("system", metavar="SCENARIO", nargs="?",
+                   help="scenario directory or explicit-system JSON (default: built-in hiking)")
+    what = p.add_mutually_exclusive_group(required=True)
+    what.add_argument("--property", metavar="FORMULA", help="an LTLf formula, e.g. 'G (outside(user) -> warned(user))'")
+    what.add_argument("--all", action="store_true",
+                      help="every property of the properties file, each against its expected outcomes; exit 1 if one differs")
+    p.add_argument("--policy", choices=POLICIES, help="none, hirr, eqm or integrated (with --all: only this one)")
+    p.add_argument("--properties", metavar="FILE", help="with --all: the file (default: SCENARIO/properties.toml)")
+    p.add_argument("--horizon", type=_horizon, metavar="H",
+                   help="traces of at most H steps (default: to the end of the free-run; the loop must then be acyclic)")
+    p.add_argument("-K", "--lookahead", type=_horizon, metavar="K", help="EqM's look-ahead K (default: the scenario's)")
+    p.add_argument("--state", metavar="S", help="the start state (default: the scenario's initial state)")
+    p.add_argument("--checker", choices=("asp", "explicit"), default="asp",
+                   help="asp: clingo, incremental (default); explicit: the Python checker")
+    p.add_argument("--trace-out", metavar="FILE", help="write the counterexample as JSON (proactive-logic/trace@1)")
+    p.add_argument("--facts-out", metavar="FILE",
+                   help="write the loop and the formula as facts for plain clingo (see encodings/README.md)")
+    p.add_argument("--engine", choices=ENGINES, default="reference",
+                   help="which engine computes EqM's choices (default: reference; the replay always uses reference)")
+    p.add_argument("--asp-encoding", choices=("explicit", "factored"), default="explicit", help=argparse.SUPPRESS)
+    _conventions_option(p)
+    _solver_timeout(p)
+    _json_option(p)
+    _planner_options(p)
+    p.set_defaults(func=cmd_check)
 
     p = _subcommand(
         sub, "export-facts", "write ASP facts for the plain clingo executable (see encodings/README.md)",

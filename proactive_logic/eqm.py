@@ -45,6 +45,13 @@ class Opportunity:
     benefit: Fraction
     source: str = "eqm"
 
+    @property
+    def acts_in(self) -> int:
+        """When the robot acts: now (0) for types 0, 5 and 6 -- ``Bnf(a, s, k)``
+        is the benefit of acting *now*, seen k steps later --, in k steps for
+        types 1 to 4, whose benefit is that of acting in a state of ``F^k(s)``."""
+        return self.k if 1 <= self.kind <= 4 else 0
+
     def sort_key(self) -> tuple:
         """Best first: degree, then type, benefit, k, action name (see conventions)."""
         return (-self.degree, self.kind, -self.benefit, self.k, self.action, self.source)

@@ -44,6 +44,12 @@ class Pipeline:
         self.engine = engine or ReferenceEngine(system)
         self.planner = Planner(scenario.pddl, scenario.human_actions, planner_name, planner_timeout)
 
+    def with_engine(self, engine) -> "Pipeline":
+        """The same pipeline with another EqM engine, sharing the planner and its cache."""
+        other = Pipeline.__new__(Pipeline)
+        other.scenario, other.system, other.engine, other.planner = self.scenario, self.system, engine, self.planner
+        return other
+
     def recognize(self, state: Atoms) -> tuple[Recognition, Proposal | None, Opportunity | None]:
         sc = self.scenario
         recognition = recognize(self.planner, sc.goals, state)

@@ -77,9 +77,9 @@ def activity(system: DynamicSystem, o: Opportunity) -> str:
         except (KeyError, IndexError, ValueError):
             text = spec.describe
     steps = f"{o.k} step" + ("s" if o.k != 1 else "")
-    if o.kind == 0:
+    if o.kind == 0 or o.k == 0:
         return f"{text} now"
-    if o.kind <= 4:
+    if o.acts_in:
         return f"{text} in {steps}"
     return f"{text} now, effect seen in {steps}"
 

@@ -98,8 +98,10 @@ def test_every_help_example_runs(tmp_path, monkeypatch, capsys):
     (tmp_path / "examples").symlink_to(HIKING.parent)
     for examples in EXAMPLES.values():
         for example in examples:
-            argv = shlex.split(example)
+            command, _, comment = example.partition("#")
+            expected = int(comment.split("exit")[1].strip()) if "exit" in comment else 0
+            argv = shlex.split(command)
             assert argv[0] == "proactive"
-            assert main(argv[1:]) == 0, example
+            assert main(argv[1:]) == expected, example
     capsys.readouterr()
     assert (tmp_path / "hiking.json").is_file()

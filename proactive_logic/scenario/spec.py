@@ -119,6 +119,11 @@ class Scenario:
     states: Mapping[str, Atoms]
     runs: tuple[ObservedRun, ...]
     des_change: DesChange
+    ignorable: tuple[str, ...] = ()
+    initial: str | None = None
+    """The name of the state given as ``init = true`` (the PDDL problem's initial state)."""
+    """Communications the human may ignore in the closed loop: scheme names, and
+    ``tell`` for HIRR's messages (see :mod:`proactive_logic.loop.closed_loop`)."""
 
     def run(self, label: str | None, mode: str | None = None) -> ObservedRun:
         if label is None:
@@ -255,7 +260,7 @@ def _build(data: dict, file: Path) -> Scenario:
         data,
         "",
         {"format", "name", "domain", "problem", "horizon", "agents", "clock", "free_run", "desirability",
-         "schemes", "goals", "states", "runs", "hirr", "extends"},
+         "schemes", "goals", "states", "runs", "hirr", "loop", "extends"},
         {"format", "domain", "problem", "horizon", "agents", "desirability", "schemes", "goals", "states", "runs"},
     )
     if top["format"] != FORMAT:
@@ -386,6 +391,7 @@ def _build(data: dict, file: Path) -> Scenario:
         goals.append(Goal(name, tuple(literals)))
 
     states: dict[str, Atoms] = {}
+    initial = None
     raw_states = r.table(top["states"], "states", set(top["states"]))
     pending = dict(raw_states)
     while pending:
@@ -408,6 +414,7 @@ def _build(data: dict, file: Path) -> Scenario:
             else:
                 if spec["init"] is not True:
                     raise r.fail(f"{place}.init", "expected true")
+                initial = name
                 atoms = set(pddl.initial_atoms)
                 if clock is not None:
                     atoms.add(clock.atom_at(clock.start))
@@ -470,6 +477,16 @@ def _build(data: dict, file: Path) -> Scenario:
         except ModelError as error:
             raise r.fail(error.place, error.problem) from None
 
+    ignorable: list[str] = []
+    if "loop" in top:
+        loop = r.table(top["loop"], "loop", {"ignorable"})
+        known = [s.name for s in schemes] + ["tell"]
+        for i, name in enumerate(r.strings(loop.get("ignorable", []), "loop.ignorable")):
+            if name not in known:
+                raise r.fail(f"loop.ignorable[{i}]", f"unknown communication {name!r} (expected a scheme name or tell: "
+                                                     f"{', '.join(known)})")
+            ignorable.append(name)
+
     return Scenario(
         name=r.string(top.get("name", directory.name), "name"),
         file=str(file),
@@ -486,4 +503,6 @@ def _build(data: dict, file: Path) -> Scenario:
         states=states,
         runs=tuple(runs),
         des_change=des_change,
+        ignorable=tuple(ignorable),
+        initial=initial,
     )

@@ -1,0 +1,117 @@
+"""Checking a property of the closed loop: the verdict, its coverage, its counterexample.
+
+``check`` explores the loop from the start (:func:`~proactive_logic.loop.graph.explore`),
+asks a checker for a violating trace -- ``asp`` (clingo, ``encodings/asp/loop.lp``)
+or ``explicit`` (Python) -- and replays any counterexample through the
+reference simulator before returning it.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+from ..errors import InputError
+from ..ltlf.syntax import Atom, Did, Formula, Intends
+from ..model import ExplicitSystem, StateKey
+from ..scenario.system import ScenarioSystem
+from . import asp_check, explicit_check
+from .closed_loop import ClosedLoop
+from .graph import LoopGraph, explore
+from .replay import Counterexample, replay
+
+CHECKERS = ("asp", "explicit")
+
+
+@dataclass(frozen=True)
+class Verdict:
+    formula: Formula
+    policy: str
+    lookahead: int
+    horizon: int
+    bounded: bool              # the horizon was given (else: traces run to the end of the free-run)
+    checker: str
+    holds: bool
+    decision_states: int       # distinct states where the policy decides, over all traces
+    states: int                # distinct states on the traces (decision states and the robot's outcomes)
+    traces: int                # maximal traces
+    counterexample: Counterexample | None
+    seconds: float
+
+    @property
+    def word(self) -> str:
+        return "holds" if self.holds else "violated"
+
+
+def find_violation(graph: LoopGraph, formula: Formula, checker: str, timeout: float | None = None):
+    if checker == "asp":
+        return asp_check.find_violation(graph, formula, timeout)
+    if checker == "explicit":
+        return explicit_check.find_violation(graph, formula)
+    raise InputError(None, "--checker", f"unknown checker {checker!r} (expected one of {', '.join(CHECKERS)})")
+
+
+def check(loop: ClosedLoop, start: StateKey, formula: Formula, horizon: int | None, checker: str = "asp",
+          timeout: float | None = None) -> Verdict:
+    began = time.perf_counter()
+    graph = explore(loop, start, horizon)
+    trace = find_violation(graph, formula, checker, timeout)
+    counterexample = None if trace is None else replay(loop, start, graph.horizon, trace, formula, checker)
+    return Verdict(formula, loop.policy.name, loop.policy.lookahead, graph.horizon, graph.bounded, checker,
+                   trace is None, len(graph.decision_states), graph.states_covered(), graph.traces(), counterexample,
+                   time.perf_counter() - began)
+
+
+# -- the vocabulary of a formula ------------------------------------------------------------
+def check_vocabulary(formula: Formula, loop: ClosedLoop, where: tuple[str | None, str]) -> None:
+    """Every atom, action and goal the formula names exists; else one line with the column."""
+    file, place = where
+    system = loop.system
+    actions = set(system.actions)
+    scenario = system.scenario if isinstance(system, ScenarioSystem) else None
+    if scenario is not None:
+        pddl = scenario.pddl
+        for name in scenario.robot_actions:
+            actions.update(g.name for g in pddl.ground(name))
+        for name in scenario.human_actions:
+            actions.update(f"tell({g.name})" for g in pddl.ground(name))
+    families = {a.partition("(")[0] for a in actions}
+    for f in formula.subformulas():
+        if isinstance(f, Atom):
+            problem = _atom_problem(f.name, system)
+            if problem:
+                raise InputError(file, place, f"column {f.column}: unknown atom {f.name!r}: {problem}")
+        elif isinstance(f, Did):
+            if f.action not in actions and f.action not in families:
+                shown = ", ".join(sorted(families))
+                raise InputError(file, place, f"column {f.column}: did({f.action}): the robot has no action "
+                                              f"{f.action!r} (expected one of {shown}, or one of their instances)")
+        elif isinstance(f, Intends):
+            goals = [g.name for g in scenario.goals] if scenario is not None else []
+            if f.goal not in goals:
+                expected = f"expected one of {', '.join(goals)}" if goals else "this system has no goals"
+                raise InputError(file, place, f"column {f.column}: intends({f.goal}): unknown goal ({expected})")
+
+
+def _atom_problem(atom: str, system) -> str | None:
+    if isinstance(system, ScenarioSystem):
+        scenario = system.scenario
+        clock = scenario.clock
+        name, _, rest = atom.partition("(")
+        if clock is not None and name == clock.atom:
+            arg = rest.rstrip(")")
+            if not arg.lstrip("-").isdigit() or not clock.start <= int(arg) <= clock.end:
+                return f"the clock atom is {clock.atom}(t) with t in {clock.start}..{clock.end}"
+            return None
+        return scenario.pddl.check_atom(atom)
+    if isinstance(system, ExplicitSystem):
+        known = set().union(*(s.atoms for s in system.states.values()))
+        if atom not in known:
+            sample = ", ".join(sorted(known)[:8]) or "none"
+            return f"no state of the system has it (atoms: {sample}{', ...' if len(known) > 8 else ''})"
+        return None
+    return None
+
+
+def mentions_intention(formula: Formula) -> bool:
+    return any(isinstance(f, Intends) for f in formula.subformulas())

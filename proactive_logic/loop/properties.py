@@ -1,0 +1,121 @@
+"""A scenario's file of named properties (``properties.toml``, format ``proactive-logic/properties@1``).
+
+::
+
+    format = "proactive-logic/properties@1"
+
+    [[property]]
+    name = "warned-before-hail"                 # letters, digits, - and _
+    says = "The human is never outdoors in hail without having been warned."
+    formula = "!(!did(warn) U (outside(user) & current_weather(hail)))"
+
+    [[property.expect]]                         # one or more; each may set
+    lookahead = 2                               #   K (default: the scenario's horizon)
+    horizon = 4                                 #   H (default: to the end of the free-run)
+    none = "violated"                           # and the outcome per policy:
+    eqm = "holds"                               #   none, hirr, eqm, integrated -> holds | violated
+"""
+
+from __future__ import annotations
+
+import re
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import InputError
+from ..io.files import read_text
+from ..ltlf.syntax import Formula, parse
+from .closed_loop import POLICIES
+
+FORMAT = "proactive-logic/properties@1"
+PROPERTIES_FILE = "properties.toml"
+OUTCOMES = ("holds", "violated")
+_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]*$")
+
+
+@dataclass(frozen=True)
+class Expectation:
+    policy: str
+    lookahead: int | None
+    horizon: int | None
+    outcome: str  # "holds" | "violated"
+
+
+@dataclass(frozen=True)
+class Property:
+    name: str
+    says: str
+    text: str
+    formula: Formula
+    place: str  # where in the file, for later errors (unknown atoms)
+    expectations: tuple[Expectation, ...]
+
+
+def read_properties(path: Path | str) -> tuple[Property, ...]:
+    file = str(path)
+    try:
+        data = tomllib.loads(read_text(path))
+    except tomllib.TOMLDecodeError as error:
+        raise InputError(file, None, f"not valid TOML: {error}") from None
+
+    def fail(place: str, problem: str) -> InputError:
+        return InputError(file, place, problem)
+
+    def table(value, place: str, allowed: set[str], required: set[str]) -> dict:
+        if not isinstance(value, dict):
+            raise fail(place, "expected a table")
+        for key in value:
+            if key not in allowed:
+                raise fail(f"{place}.{key}" if place else key, f"unknown key (expected one of {', '.join(sorted(allowed))})")
+        for key in sorted(required):
+            if key not in value:
+                raise fail(place or "top level", f"missing key {key!r}")
+        return value
+
+    def whole(value, place: str) -> int:
+        if not isinstance(value, int) or isinstance(value, bool) or value < 0:
+            raise fail(place, f"expected a whole number >= 0, got {value!r}")
+        return value
+
+    top = table(data, "", {"format", "property"}, {"format", "property"})
+    if top["format"] != FORMAT:
+        raise fail("format", f"expected {FORMAT!r}, got {top['format']!r}")
+    raw_props = top["property"]
+    if not isinstance(raw_props, list) or not raw_props:
+        raise fail("property", "expected at least one [[property]]")
+    props, names = [], set()
+    for i, raw in enumerate(raw_props):
+        place = f"property[{i}]"
+        p = table(raw, place, {"name", "says", "formula", "expect"}, {"name", "formula", "expect"})
+        name = p["name"]
+        if not isinstance(name, str) or not _NAME.match(name):
+            raise fail(f"{place}.name", f"expected a name of letters, digits, - and _, got {name!r}")
+        if name in names:
+            raise fail(f"{place}.name", f"a second property named {name!r}")
+        names.add(name)
+        says = p.get("says", "")
+        if not isinstance(says, str):
+            raise fail(f"{place}.says", "expected a string")
+        text = p["formula"]
+        if not isinstance(text, str):
+            raise fail(f"{place}.formula", "expected a string")
+        formula = parse(text, (file, f"{place}.formula"))
+        raw_expect = p["expect"]
+        if not isinstance(raw_expect, list) or not raw_expect:
+            raise fail(f"{place}.expect", "expected at least one [[property.expect]]")
+        expectations = []
+        for j, e in enumerate(raw_expect):
+            eplace = f"{place}.expect[{j}]"
+            e = table(e, eplace, {"lookahead", "horizon", *POLICIES}, set())
+            K = whole(e["lookahead"], f"{eplace}.lookahead") if "lookahead" in e else None
+            H = whole(e["horizon"], f"{eplace}.horizon") if "horizon" in e else None
+            policies = [k for k in e if k in POLICIES]
+            if not policies:
+                raise fail(eplace, f"expected an outcome for at least one policy ({', '.join(POLICIES)})")
+            for policy in policies:
+                if e[policy] not in OUTCOMES:
+                    raise fail(f"{eplace}.{policy}", f"expected holds or violated, got {e[policy]!r}")
+                expectations.append(Expectation(policy, K, H, e[policy]))
+        props.append(Property(name, says, text, formula, f"{place}.formula", tuple(expectations)))
+    return tuple(props)

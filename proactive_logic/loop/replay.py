@@ -1,0 +1,90 @@
+"""The reference simulator: a counterexample is shown only after it replays.
+
+The replay decides every step anew with the reference engine (HIRR with the
+same planner), checks that each outcome is one the robot's turn can leave and
+each next state one the free-run can reach, that the trace is maximal, and
+that the formula, evaluated by its definition, fails on it.  A trace that
+does not replay is a bug in a checker and raises :class:`ReplayFailure`
+(exit code 70), never an answer.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..errors import ExitCode, ProactiveError
+from ..ltlf.semantics import Observation, Reason, explain, holds
+from ..ltlf.syntax import Formula
+from ..model import StateKey
+from .closed_loop import ClosedLoop, Turn
+from .trace import Trace
+
+
+class ReplayFailure(ProactiveError):
+    exit_code = ExitCode.INTERNAL
+
+    def __init__(self, checker: str, problem: str) -> None:
+        super().__init__(f"a counterexample of the {checker} checker does not replay: {problem} (a bug; please report it)")
+
+
+@dataclass(frozen=True)
+class ReplayedStep:
+    position: int
+    state: StateKey
+    outcome: StateKey
+    turn: Turn
+    observation: Observation
+    added: frozenset[str]      # atoms of the state not in the previous one
+    removed: frozenset[str]
+
+    @property
+    def heeded(self) -> bool | None:
+        """For an enacted action: whether its effect happened (``None`` when nothing was enacted)."""
+        if self.turn.enacted is None:
+            return None
+        return self.outcome in self.turn.results
+
+
+@dataclass(frozen=True)
+class Counterexample:
+    formula: Formula
+    steps: tuple[ReplayedStep, ...]
+    reasons: tuple[Reason, ...]
+    ends_by: str  # "horizon" or "end of the free-run"
+
+
+def replay(loop: ClosedLoop, start: StateKey, horizon: int, trace: Trace, formula: Formula,
+           checker: str) -> Counterexample:
+    """Replay ``trace`` through ``loop.fresh()``; see the module text."""
+    ref = loop.fresh()
+    system = ref.system
+    label = system.label
+    if not trace.steps or trace.steps[0].state != start:
+        raise ReplayFailure(checker, f"the trace does not start in {label(start)}")
+    if len(trace.steps) > horizon + 1:
+        raise ReplayFailure(checker, f"{len(trace.steps)} positions exceed the horizon {horizon}")
+    steps = []
+    previous = None
+    for i, step in enumerate(trace.steps):
+        turn = ref.turn(step.state)
+        if step.outcome not in turn.outcomes:
+            raise ReplayFailure(checker, f"step {i}: {label(step.outcome)} is not an outcome of the robot's turn at "
+                                         f"{label(step.state)} ({turn.activity})")
+        successors = ref.successors(step.outcome)
+        if i + 1 < len(trace.steps):
+            if trace.steps[i + 1].state not in successors:
+                raise ReplayFailure(checker, f"step {i + 1}: {label(trace.steps[i + 1].state)} is not a free-run successor "
+                                             f"of {label(step.outcome)}")
+        elif i < horizon and successors:
+            raise ReplayFailure(checker, f"the trace stops at step {i}, before the horizon {horizon}, "
+                                         f"where the free-run goes on")
+        atoms = frozenset(system.atoms(step.state))
+        before = atoms if previous is None else previous
+        steps.append(ReplayedStep(i, step.state, step.outcome, turn, ref.observation(step.state),
+                                  atoms - before, before - atoms))
+        previous = atoms
+    observations = [s.observation for s in steps]
+    if holds(formula, observations):
+        raise ReplayFailure(checker, "the formula holds on the replayed trace")
+    ends_by = "end of the free-run" if not ref.successors(steps[-1].outcome) else "horizon"
+    return Counterexample(formula, tuple(steps), tuple(explain(formula, observations)), ends_by)

@@ -1,0 +1,1 @@
+"""Linear temporal logic on finite traces (LTLf) over closed-loop traces."""

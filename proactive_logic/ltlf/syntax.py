@@ -1,0 +1,321 @@
+"""The property language: LTLf formulas as frozen dataclasses, parsed with lark.
+
+Grammar, loosest binding first (``->`` is right-associative, ``U`` too)::
+
+    formula  := disj ( "->" formula )?
+    disj     := conj ( "|" conj )*
+    conj     := until ( "&" until )*
+    until    := unary ( "U" until )?
+    unary    := ( "!" | "X" | "F" | "G" ) unary | primary
+    primary  := "(" formula ")" | "true" | "false"
+              | ( "des" | "eq" ) ( "<" | "<=" | ">" | ">=" | "=" | "!=" ) NUMBER
+              | atom
+
+An atom is a ground atom of the scenario (``outside(user)``,
+``current_weather(hail)``, ``time(3)``), ``did(ACTION)`` (the robot enacted
+ACTION at this step; ``did(gather)`` matches every ``gather(...)``) or
+``intends(GOAL)`` (Algorithm 1 recognized GOAL at this step).  Numbers are
+exact: ``0.5``, ``1/3``.  Atoms start with a lower-case letter; the operators
+``X F G U`` are upper-case, so they never clash.  The meaning of each operator
+on finite traces is in :mod:`proactive_logic.ltlf.semantics`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+from lark import Lark, Token, Transformer
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
+
+from ..errors import InputError
+from ..exact import format_degree, parse_degree
+
+COMPARISONS = ("<", "<=", ">", ">=", "=", "!=")
+QUANTITIES = ("des", "eq")
+
+
+class Formula:
+    """Base of every formula node; ``str()`` gives text the parser reads back."""
+
+    precedence = 9
+
+    def children(self) -> tuple["Formula", ...]:
+        return ()
+
+    def subformulas(self) -> list["Formula"]:
+        """Every node, children before parents, each once."""
+        seen: dict[Formula, None] = {}
+
+        def walk(f: Formula) -> None:
+            for c in f.children():
+                walk(c)
+            seen.setdefault(f, None)
+
+        walk(self)
+        return list(seen)
+
+
+@dataclass(frozen=True)
+class Const(Formula):
+    value: bool
+
+    def __str__(self) -> str:
+        return "true" if self.value else "false"
+
+
+@dataclass(frozen=True)
+class Atom(Formula):
+    """A ground atom of the state."""
+
+    name: str
+    column: int = field(default=0, compare=False)
+
+    def __str__(self) -> str:
+        return self.name
+
+
+@dataclass(frozen=True)
+class Did(Formula):
+    """The robot enacted ``action`` at this step (a family name matches every instance)."""
+
+    action: str
+    column: int = field(default=0, compare=False)
+
+    def matches(self, enacted: str | None) -> bool:
+        return enacted is not None and (enacted == self.action or enacted.partition("(")[0] == self.action)
+
+    def __str__(self) -> str:
+        return f"did({self.action})"
+
+
+@dataclass(frozen=True)
+class Intends(Formula):
+    goal: str
+    column: int = field(default=0, compare=False)
+
+    def __str__(self) -> str:
+        return f"intends({self.goal})"
+
+
+@dataclass(frozen=True)
+class Compare(Formula):
+    quantity: str  # "des" | "eq"
+    op: str
+    value: Fraction
+
+    def test(self, x: Fraction) -> bool:
+        v = self.value
+        return {"<": x < v, "<=": x <= v, ">": x > v, ">=": x >= v, "=": x == v, "!=": x != v}[self.op]
+
+    def __str__(self) -> str:
+        return f"{self.quantity} {self.op} {format_degree(self.value)}"
+
+
+@dataclass(frozen=True)
+class Unary(Formula):
+    arg: Formula
+    precedence = 8
+    symbol = ""
+
+    def children(self):
+        return (self.arg,)
+
+    def __str__(self) -> str:
+        return self.symbol + _wrap(self.arg, self.precedence)
+
+
+class Not(Unary):
+    symbol = "!"
+
+
+class Next(Unary):
+    """Strong next."""
+
+    symbol = "X "
+
+
+class Eventually(Unary):
+    symbol = "F "
+
+
+class Always(Unary):
+    symbol = "G "
+
+
+@dataclass(frozen=True)
+class Binary(Formula):
+    left: Formula
+    right: Formula
+    symbol = ""
+    right_associative = False
+
+    def children(self):
+        return (self.left, self.right)
+
+    def __str__(self) -> str:
+        p, r = self.precedence, self.right_associative
+        return f"{_wrap(self.left, p + r)} {self.symbol} {_wrap(self.right, p + (not r))}"
+
+
+class Until(Binary):
+    symbol, precedence, right_associative = "U", 7, True
+
+
+class And(Binary):
+    symbol, precedence = "&", 6
+
+
+class Or(Binary):
+    symbol, precedence = "|", 5
+
+
+class Implies(Binary):
+    symbol, precedence, right_associative = "->", 4, True
+
+
+def _wrap(f: Formula, at_least: int) -> str:
+    return str(f) if f.precedence >= at_least else f"({f})"
+
+
+# -- the parser -----------------------------------------------------------------------
+_GRAMMAR = r"""
+?start: formula
+?formula: disj | disj IMPLIES formula           -> implies
+?disj: conj | disj "|" conj                     -> or_
+?conj: until | conj "&" until                   -> and_
+?until: unary | unary "U" until                 -> until
+?unary: primary
+      | "!" unary                               -> not_
+      | "X" unary                               -> next
+      | "F" unary                               -> eventually
+      | "G" unary                               -> always
+?primary: "(" formula ")"
+        | "true"                                -> true
+        | "false"                               -> false
+        | QUANTITY CMP NUMBER                   -> compare
+        | NAME arguments?                       -> atom
+arguments: "(" term ("," term)* ")"
+term: NAME arguments? | INT
+IMPLIES: "->"
+QUANTITY.2: /(des|eq)\b/
+CMP: "<=" | ">=" | "!=" | "<" | ">" | "="
+NUMBER: /[0-9]+(\.[0-9]+)?(\/[0-9]+)?/
+NAME: /[a-z_][a-zA-Z0-9_\-]*/
+INT: /-?[0-9]+/
+%import common.WS
+%ignore WS
+"""
+
+_EXPECTED = {
+    "IMPLIES": "'->'", "VBAR": "'|'", "AMPERSAND": "'&'", "U": "'U'", "BANG": "'!'", "X": "'X'", "F": "'F'",
+    "G": "'G'", "LPAR": "'('", "RPAR": "')'", "COMMA": "','", "TRUE": "'true'", "FALSE": "'false'",
+    "QUANTITY": "'des' or 'eq'", "CMP": "a comparison (< <= > >= = !=)", "NUMBER": "a number", "NAME": "an atom",
+    "INT": "a number", "$END": "the end",
+}
+
+_parser = Lark(_GRAMMAR, parser="lalr", propagate_positions=True, maybe_placeholders=False)
+
+
+class _Build(Transformer):
+    def implies(self, items):
+        return Implies(items[0], items[2])
+
+    def or_(self, items):
+        return Or(*items)
+
+    def and_(self, items):
+        return And(*items)
+
+    def until(self, items):
+        return Until(*items)
+
+    def not_(self, items):
+        return Not(items[0])
+
+    def next(self, items):
+        return Next(items[0])
+
+    def eventually(self, items):
+        return Eventually(items[0])
+
+    def always(self, items):
+        return Always(items[0])
+
+    def true(self, _):
+        return Const(True)
+
+    def false(self, _):
+        return Const(False)
+
+    def compare(self, items):
+        quantity, op, number = items
+        try:
+            value = parse_degree(str(number))
+        except ValueError as error:
+            raise _Problem(number.column, str(error)) from None
+        return Compare(str(quantity), str(op), value)
+
+    def arguments(self, items):
+        return "(" + ",".join(items) + ")"
+
+    def term(self, items):
+        return "".join(str(i) for i in items)
+
+    def atom(self, items):
+        name: Token = items[0]
+        text = "".join(str(i) for i in items)
+        inner = items[1][1:-1] if len(items) > 1 else None
+        if name in ("did", "intends"):
+            if inner is None or "," in _top_level(inner):
+                raise _Problem(name.column, f"{name}(...) takes one argument, got {text}")
+            return Did(inner, name.column) if name == "did" else Intends(inner, name.column)
+        return Atom(text, name.column)
+
+
+def _top_level(text: str) -> str:
+    """``text`` with every parenthesised part removed."""
+    out, depth = [], 0
+    for ch in text:
+        depth += ch == "("
+        if depth == 0:
+            out.append(ch)
+        depth -= ch == ")"
+    return "".join(out)
+
+
+class _Problem(Exception):
+    def __init__(self, column: int, problem: str) -> None:
+        super().__init__(problem)
+        self.column, self.problem = column, problem
+
+
+def parse(text: str, where: tuple[str | None, str] = (None, "--property")) -> Formula:
+    """Parse a formula; a syntax error is an :class:`InputError` naming the column."""
+    file, place = where
+    if not text.strip():
+        raise InputError(file, place, "empty formula")
+    try:
+        return _Build().transform(_parser.parse(text))
+    except VisitError as error:
+        inner = error.orig_exc
+        if isinstance(inner, _Problem):
+            raise InputError(file, place, f"column {inner.column}: {inner.problem}") from None
+        raise
+    except UnexpectedInput as error:
+        raise InputError(file, place, _syntax_problem(text, error)) from None
+
+
+def _syntax_problem(text: str, error: UnexpectedInput) -> str:
+    column = getattr(error, "column", None)
+    if isinstance(error, UnexpectedEOF) or (isinstance(error, UnexpectedToken) and error.token.type == "$END"):
+        column = len(text) + 1
+        found = "end of formula"
+    elif isinstance(error, UnexpectedCharacters):
+        found = repr(text[error.pos_in_stream])
+    else:
+        found = repr(str(error.token))  # type: ignore[attr-defined]
+    expected = sorted({_EXPECTED.get(t, t) for t in getattr(error, "expected", None) or getattr(error, "allowed", ())
+                       if not t.startswith("__")})
+    wanted = f"; expected {', '.join(expected)}" if expected else ""
+    return f"column {column}: unexpected {found}{wanted}"
