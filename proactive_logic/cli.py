@@ -19,6 +19,7 @@ from .conventions import NAMED as CONVENTIONS
 from .crosscheck import crosscheck
 from .engines import ENGINE_NAMES, make_engine, prepare
 from .pipeline import MODES, Pipeline
+from .progress import Progress
 from .table import render
 from .planner import DEFAULT_PLANNER, DEFAULT_TIMEOUT
 from .recognize import recognize_files
@@ -146,7 +147,9 @@ def cmd_crosscheck(args: argparse.Namespace) -> int:
     names = args.engines.split(",") if args.engines else (
         ["reference", "asp", "asp-factored", "smt"] if loaded.scenario is not None else ["reference", "asp", "smt"])
     engines = [make_engine(n.strip(), loaded.system, _conventions(args), timeout=args.solver_timeout) for n in names]
-    report = crosscheck(loaded.system, engines, loaded.all_states(), horizon)
+    states = loaded.all_states()
+    with Progress(len(states), "crosscheck") as progress:
+        report = crosscheck(loaded.system, engines, states, horizon, progress)
     if args.json:
         _print_json(report.to_json())
     else:
@@ -173,9 +176,7 @@ def cmd_check(args: argparse.Namespace) -> int:
             raise InputError(None, option, "works with one --property, not with --all")
     if args.property is not None and args.policy is None:
         raise InputError(None, "--policy", "give the policy whose loop --property is checked on")
-    start_name = args.state or (loaded.scenario.initial if loaded.scenario else None)
-    if start_name is None:
-        raise InputError(loaded.source, "--state", "give the start state with --state (this system has no initial state)")
+    start_name = _start(loaded, args)
     start = loaded.state(start_name)
     system = loaded.system
     engine = _engine(loaded, args)
@@ -189,7 +190,7 @@ def cmd_check(args: argparse.Namespace) -> int:
         formula = parse(args.property)
         loop = loop_for(args.policy, args.lookahead, formula)
         check_vocabulary(formula, loop, (None, "--property"))
-        verdict = check(loop, start, formula, args.horizon, args.checker, args.solver_timeout)
+        verdict = check(loop, start, formula, args.horizon, args.checker, args.solver_timeout, show_progress=True)
         if args.facts_out:
             from .loop.asp_check import loop_facts
             from .loop.graph import explore
@@ -220,28 +221,75 @@ def cmd_check(args: argparse.Namespace) -> int:
     for prop in properties:
         for e in prop.expectations:
             if args.policy is None or e.policy == args.policy:
+                if e.start is not None:
+                    try:
+                        loaded.state(e.start)
+                    except InputError as error:
+                        raise InputError(str(file), prop.place.replace(".formula", ".expect"), error.problem) from None
                 loop = loop_for(e.policy, e.lookahead if args.lookahead is None else args.lookahead, prop.formula)
                 check_vocabulary(prop.formula, loop, (str(file), prop.place))
                 jobs.append((prop, e, loop))
     rows, records, ok = [], [], True
+    progress = Progress(len(jobs), "check --all")
     for prop, e, loop in jobs:
+        progress.advance(note=f"{prop.name} ({e.policy})")
         horizon = args.horizon if args.horizon is not None else e.horizon
-        verdict = check(loop, start, prop.formula, horizon, args.checker, args.solver_timeout)
+        here = e.start if e.start is not None and args.state is None else start_name
+        verdict = check(loop, loaded.state(here), prop.formula, horizon, args.checker, args.solver_timeout)
         good = verdict.word == e.outcome
         ok = ok and good
         records.append({"property": prop.name, "says": prop.says, "expected": e.outcome, "as_expected": good,
-                        **verdict_json(system, verdict, loaded.source, start_name)})
-        rows.append([prop.name, verdict.policy, str(verdict.lookahead), str(verdict.horizon),
+                        "start": here, **verdict_json(system, verdict, loaded.source, here)})
+        rows.append([prop.name, verdict.policy, here, str(verdict.lookahead), str(verdict.horizon),
                      verdict.word + ("" if good else f" (EXPECTED {e.outcome.upper()})"), str(verdict.traces),
                      str(verdict.states), f"{verdict.seconds:.2f} s"])
+    progress.__exit__()
     if args.json:
         _print_json({"source": loaded.source, "properties": str(file), "start": start_name, "checks": records,
                      "all_as_expected": ok})
     else:
-        print(f"{file}: {len(properties)} properties, {len(records)} checks from {start_name}")
-        print(render(["property", "policy", "K", "H", "verdict", "traces", "states", "time"], rows))
+        print(f"{file}: {len(properties)} properties, {len(records)} checks")
+        print(render(["property", "policy", "from", "K", "H", "verdict", "traces", "states", "time"], rows))
         print("all as expected" if ok else "NOT ALL AS EXPECTED")
     return ExitCode.OK if ok else ExitCode.NEGATIVE
+
+
+def cmd_graph(args: argparse.Namespace) -> int:
+    from .picture.draw import FORMATS, render
+    from .picture.scene import build_scene, run_overlay, trace_overlay
+
+    fmt = args.format or Path(args.output).suffix.lstrip(".").lower()
+    if fmt not in FORMATS:
+        raise InputError(args.output, None, f"cannot tell the format from the name; give --format ({', '.join(FORMATS)}) "
+                                            f"or a name ending in .svg, .png or .dot")
+    if args.run and args.trace:
+        raise InputError(None, "--trace", "draw either an observed run (--run) or a trace (--trace), not both")
+    loaded = load(args.system if args.system is not None else builtin_scenario())
+    system = loaded.system
+    start_name = _start(loaded, args)
+    start = loaded.state(start_name)
+    name = loaded.scenario.name if loaded.scenario else Path(loaded.source).stem
+    overlay, overlay_title = [], None
+    if args.run:
+        if loaded.scenario is None:
+            raise InputError(loaded.source, "--run", "observed runs are a scenario's; this is an explicit system")
+        run = loaded.scenario.run(args.run)
+        horizon = loaded.horizon if args.horizon is None else args.horizon
+        overlay = run_overlay(loaded, _pipeline(loaded, args), run, horizon)
+        overlay_title = f"observed run {run.label}" + (f", the robot's choices in mode {run.mode} (K = {horizon})"
+                                                       if run.mode else "")
+        start = overlay[0].state
+    elif args.trace:
+        overlay, overlay_title = trace_overlay(args.trace, system)
+        start = overlay[0].state
+    title = f"{name}: the free-run from {system.label(start)}"
+    if overlay_title:
+        title = f"{name}: {overlay_title.split(',')[0]}"
+    scene = build_scene(system, start, title, overlay, overlay_title)
+    data = render(scene, fmt)
+    write_atomically(args.output, data)
+    print(f"wrote {args.output} ({fmt}, {len(scene.nodes)} states, {len(scene.edges)} edges)", file=sys.stderr)
+    return ExitCode.OK
 
 
 def cmd_export_facts(args: argparse.Namespace) -> int:
@@ -297,7 +345,9 @@ def cmd_prove(args: argparse.Namespace) -> int:
         return ExitCode.OK
     out_dir = Path(args.output_dir)
     rows, records, ok = [], [], True
+    progress = Progress(len(theorems), "prove")
     for t in theorems:
+        progress.advance(note=t.name)
         try:
             proof = prove(t, args.bound, args.horizon, out_dir, args.solver_timeout)
             outcome, scope, z3_answer, cvc5_answer, seconds, file = "proved", proof.scope, "unsat", "unsat", proof.seconds, None
@@ -315,6 +365,7 @@ def cmd_prove(args: argparse.Namespace) -> int:
                         "query": file if outcome == "unknown" else None, "note": t.note})
         rows.append([t.name, scope, z3_answer, cvc5_answer, f"{seconds:.1f} s",
                      outcome + ("" if good else f" (EXPECTED {t.expected.upper()})") + (f"\n{file}" if file else "")])
+    progress.__exit__()
     if args.json:
         _print_json({"bound": args.bound, "horizon": args.horizon, "theorems": records, "all_as_expected": ok})
     else:
@@ -355,6 +406,11 @@ EXAMPLES = {
     "export-facts": ["proactive export-facts examples/hiking -o hiking-facts.lp",
                      "proactive export-facts examples/hiking --encoding factored --state s2.0 -o s20.lp"],
     "export": ["proactive export examples/hiking -o hiking.json"],
+    "graph": [
+        "proactive graph -o hiking.svg",
+        "proactive graph examples/hiking --run table4 -o table4.png",
+        "proactive graph examples/hiking --format dot -o hiking.dot",
+    ],
     "check": [
         "proactive check --policy eqm --property '!(!did(warn) U (outside(user) & current_weather(hail)))'",
         "proactive check examples/hiking --policy none --property 'G !(outside(user) & current_weather(hail))' "
@@ -405,6 +461,24 @@ def _seconds(text: str) -> float:
 
 def _scenario_argument(p: argparse.ArgumentParser) -> None:
     p.add_argument("scenario", metavar="SCENARIO", nargs="?", help="scenario directory (default: built-in hiking)")
+
+
+def _system_argument(p: argparse.ArgumentParser) -> None:
+    p.add_argument("system", metavar="SCENARIO", nargs="?",
+                   help="scenario directory or explicit-system JSON (default: built-in hiking)")
+
+
+def _start_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--state", metavar="S", help="the start state (default: the scenario's initial state)")
+
+
+def _start(loaded: Loaded, args: argparse.Namespace) -> str:
+    """The start state's name: --state, else the scenario's initial state."""
+    name = args.state or (loaded.scenario.initial if loaded.scenario else None)
+    if name is None:
+        raise InputError(loaded.source, "--state", "give the start state with --state (this system has no initial state)")
+    loaded.state(name)
+    return name
 
 
 def _json_option(p: argparse.ArgumentParser) -> None:
@@ -508,8 +582,7 @@ def build_parser() -> argparse.ArgumentParser:
         "messages) from the start state, up to the horizon; a violation comes with a counterexample trace, "
         "replayed by the reference simulator. The language and the loop: docs/properties.md.",
     )
-    p.add_argument("system", metavar="SCENARIO", nargs="?",
-                   help="scenario directory or explicit-system JSON (default: built-in hiking)")
+    _system_argument(p)
     what = p.add_mutually_exclusive_group(required=True)
     what.add_argument("--property", metavar="FORMULA", help="an LTLf formula, e.g. 'G (outside(user) -> warned(user))'")
     what.add_argument("--all", action="store_true",
@@ -519,7 +592,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--horizon", type=_horizon, metavar="H",
                    help="traces of at most H steps (default: to the end of the free-run; the loop must then be acyclic)")
     p.add_argument("-K", "--lookahead", type=_horizon, metavar="K", help="EqM's look-ahead K (default: the scenario's)")
-    p.add_argument("--state", metavar="S", help="the start state (default: the scenario's initial state)")
+    _start_option(p)
     p.add_argument("--checker", choices=("asp", "explicit"), default="asp",
                    help="asp: clingo, incremental (default); explicit: the Python checker")
     p.add_argument("--trace-out", metavar="FILE", help="write the counterexample as JSON (proactive-logic/trace@1)")
@@ -533,6 +606,24 @@ def build_parser() -> argparse.ArgumentParser:
     _json_option(p)
     _planner_options(p)
     p.set_defaults(func=cmd_check)
+
+    p = _subcommand(
+        sub, "graph", "draw the state graph (the paper's Figure 3), with a run or a trace over it",
+        "States as nodes (name, distinguishing atoms, Des on one red-to-green scale), free-run transitions "
+        "as arrows, laid out by time step; optionally an observed run (--run) or a counterexample trace of "
+        "proactive check (--trace) drawn over it, with the robot's actions on the edges.",
+    )
+    _system_argument(p)
+    p.add_argument("-o", "--output", required=True, metavar="FILE", help="FILE.svg, FILE.png or FILE.dot")
+    p.add_argument("--format", choices=("svg", "png", "dot"), help="default: from the file name")
+    p.add_argument("--run", metavar="LABEL", help="draw this observed run over the free-run")
+    p.add_argument("--trace", metavar="FILE", help="draw this trace (proactive check --trace-out) over the free-run")
+    _start_option(p)
+    _horizon_option(p)
+    p.add_argument("--engine", choices=ENGINES, default="reference", help=argparse.SUPPRESS)
+    p.add_argument("--asp-encoding", choices=("explicit", "factored"), default="explicit", help=argparse.SUPPRESS)
+    _planner_options(p)
+    p.set_defaults(func=cmd_graph)
 
     p = _subcommand(
         sub, "export-facts", "write ASP facts for the plain clingo executable (see encodings/README.md)",

@@ -48,11 +48,13 @@ def _chosen_text(ev) -> str:
     return "none" if c is None else f"Opp_{c.kind}({c.action}, k={c.k}) = {format_degree(c.degree)}"
 
 
-def crosscheck(system: DynamicSystem, engines: list[Engine], states: list, horizon: int) -> Report:
+def crosscheck(system: DynamicSystem, engines: list[Engine], states: list, horizon: int, progress=None) -> Report:
     report = Report([e.name for e in engines])
     for engine in engines:
         prepare(engine, states, horizon)
     for state in states:
+        if progress is not None:
+            progress.advance(note=system.label(state))
         label = system.label(state)
         report.states += 1
         tables = []

@@ -23,8 +23,8 @@ def read_text(path: Path | str) -> str:
         raise InputError(str(path), None, error.strerror or str(error)) from None
 
 
-def write_atomically(path: Path | str, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file and a rename."""
+def write_atomically(path: Path | str, text: str | bytes) -> None:
+    """Write ``text`` (or bytes) to ``path`` through a temporary file and a rename."""
     path = Path(path)
     directory = path.parent if str(path.parent) else Path(".")
     if not directory.is_dir():
@@ -36,7 +36,8 @@ def write_atomically(path: Path | str, text: str) -> None:
     except OSError as error:
         raise InputError(str(path), None, f"cannot write here: {error.strerror or error}") from None
     try:
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
+        binary = isinstance(text, bytes)
+        with os.fdopen(fd, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8"})) as handle:
             handle.write(text)
         os.replace(tmp, path)
     except BaseException as error:

@@ -109,14 +109,15 @@ def loop_facts(graph: LoopGraph, formula: Formula) -> tuple[str, list, int]:
     return "\n".join(dict.fromkeys(lines)) + "\n", by_number, den
 
 
-def find_violation(graph: LoopGraph, formula: Formula, timeout: float | None = None) -> Trace | None:
+def find_violation(graph: LoopGraph, formula: Formula, timeout: float | None = None, progress=None) -> Trace | None:
     """A shortest maximal trace on which ``formula`` fails, or ``None`` when it holds on all."""
     facts, states, _ = loop_facts(graph, formula)
-    found = solve_incrementally(facts, graph.horizon, timeout)
+    found = solve_incrementally(facts, graph.horizon, timeout, progress)
     return None if found is None else _trace(found[1], states, found[0])
 
 
-def solve_incrementally(facts: str, horizon: int, timeout: float | None = None) -> tuple[int, list] | None:
+def solve_incrementally(facts: str, horizon: int, timeout: float | None = None,
+                        progress=None) -> tuple[int, list] | None:
     """``loop.lp`` on ``facts``: base and check(0), then step(t) and check(t) for
     t = 1..H, solving with query(t) true each time.  The first answer set, with
     its last position t, or ``None`` when there is none up to H."""
@@ -141,6 +142,8 @@ def solve_incrementally(facts: str, horizon: int, timeout: float | None = None) 
         if clingo_run.solve(ctl, deadline, lambda m: found.append(m.symbols(shown=True)) if not found else None):
             return t, found[0]
         ctl.release_external(query)
+        if progress is not None:
+            progress.advance(note=f"no violation of length {t + 1}")
     return None
 
 

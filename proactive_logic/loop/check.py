@@ -43,19 +43,24 @@ class Verdict:
         return "holds" if self.holds else "violated"
 
 
-def find_violation(graph: LoopGraph, formula: Formula, checker: str, timeout: float | None = None):
+def find_violation(graph: LoopGraph, formula: Formula, checker: str, timeout: float | None = None, progress=None):
     if checker == "asp":
-        return asp_check.find_violation(graph, formula, timeout)
+        return asp_check.find_violation(graph, formula, timeout, progress)
     if checker == "explicit":
         return explicit_check.find_violation(graph, formula)
     raise InputError(None, "--checker", f"unknown checker {checker!r} (expected one of {', '.join(CHECKERS)})")
 
 
 def check(loop: ClosedLoop, start: StateKey, formula: Formula, horizon: int | None, checker: str = "asp",
-          timeout: float | None = None) -> Verdict:
+          timeout: float | None = None, show_progress: bool = False) -> Verdict:
+    """The verdict; with ``show_progress`` a bar over the trace lengths clingo has cleared
+    (on a terminal, after two seconds)."""
+    from ..progress import Progress
+
     began = time.perf_counter()
     graph = explore(loop, start, horizon)
-    trace = find_violation(graph, formula, checker, timeout)
+    with Progress(graph.horizon + 1, "check", enabled_here=show_progress) as progress:
+        trace = find_violation(graph, formula, checker, timeout, progress)
     counterexample = None if trace is None else replay(loop, start, graph.horizon, trace, formula, checker)
     return Verdict(formula, loop.policy.name, loop.policy.lookahead, graph.horizon, graph.bounded, checker,
                    trace is None, len(graph.decision_states), graph.states_covered(), graph.traces(), counterexample,

@@ -12,6 +12,7 @@
     [[property.expect]]                         # one or more; each may set
     lookahead = 2                               #   K (default: the scenario's horizon)
     horizon = 4                                 #   H (default: to the end of the free-run)
+    start = "s0"                                #   the start state (default: the initial state)
     none = "violated"                           # and the outcome per policy:
     eqm = "holds"                               #   none, hirr, eqm, integrated -> holds | violated
 """
@@ -40,6 +41,7 @@ class Expectation:
     lookahead: int | None
     horizon: int | None
     outcome: str  # "holds" | "violated"
+    start: str | None = None
 
 
 @dataclass(frozen=True)
@@ -107,7 +109,10 @@ def read_properties(path: Path | str) -> tuple[Property, ...]:
         expectations = []
         for j, e in enumerate(raw_expect):
             eplace = f"{place}.expect[{j}]"
-            e = table(e, eplace, {"lookahead", "horizon", *POLICIES}, set())
+            e = table(e, eplace, {"lookahead", "horizon", "start", *POLICIES}, set())
+            start = e.get("start")
+            if start is not None and not isinstance(start, str):
+                raise fail(f"{eplace}.start", "expected a state name")
             K = whole(e["lookahead"], f"{eplace}.lookahead") if "lookahead" in e else None
             H = whole(e["horizon"], f"{eplace}.horizon") if "horizon" in e else None
             policies = [k for k in e if k in POLICIES]
@@ -116,6 +121,6 @@ def read_properties(path: Path | str) -> tuple[Property, ...]:
             for policy in policies:
                 if e[policy] not in OUTCOMES:
                     raise fail(f"{eplace}.{policy}", f"expected holds or violated, got {e[policy]!r}")
-                expectations.append(Expectation(policy, K, H, e[policy]))
+                expectations.append(Expectation(policy, K, H, e[policy], start))
         props.append(Property(name, says, text, formula, f"{place}.formula", tuple(expectations)))
     return tuple(props)

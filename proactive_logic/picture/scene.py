@@ -1,0 +1,223 @@
+"""What a picture shows: the free-run from a start state, laid out by time step,
+with an observed run or a closed-loop trace drawn over it (the paper's Figure 3).
+
+Nodes are states, labelled with their name, the atoms that distinguish them
+(those not common to every node, the clock left out) and Des; free-run
+transitions are edges; an overlay adds its states and its steps, each labelled
+with what the robot did.  Layers are the clock's time steps, or the
+breadth-first depth from the start without a clock.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from fractions import Fraction
+from pathlib import Path
+
+from ..errors import InputError
+from ..io.files import read_text
+from ..model import DynamicSystem, ExplicitSystem, StateKey
+
+MAX_STATES = 400
+COLOURS = ((0xD7, 0x30, 0x27), (0xFE, 0xE0, 0x8B), (0x1A, 0x98, 0x50))  # Des 0, 1/2, 1: red, yellow, green
+
+
+def des_colour(des: Fraction) -> str:
+    """The fixed scale of every picture: red (Des 0) through yellow (1/2) to green (1)."""
+    x = min(max(float(des), 0.0), 1.0) * 2  # colour only; no decision is taken on it
+    low, high = (COLOURS[0], COLOURS[1]) if x <= 1 else (COLOURS[1], COLOURS[2])
+    t = x if x <= 1 else x - 1
+    return "#" + "".join(f"{round(a + (b - a) * t):02x}" for a, b in zip(low, high))
+
+
+@dataclass(frozen=True)
+class Node:
+    key: StateKey
+    name: str
+    layer: int
+    atoms: tuple[str, ...]   # the atoms that distinguish this state
+    des: Fraction
+    overlaid: bool           # on the run or trace drawn over the free-run
+
+
+@dataclass(frozen=True)
+class Edge:
+    source: StateKey
+    target: StateKey
+    kind: str                # "free" (free-run), "overlay" (a step of the run or trace), "robot" (the robot's action)
+    label: str = ""
+
+
+@dataclass(frozen=True)
+class Scene:
+    title: str
+    layer_title: str         # "t" (the clock) or "step"
+    layers: tuple[tuple[Node, ...], ...]
+    edges: tuple[Edge, ...]
+    overlay: str | None      # what is drawn over the free-run, in words
+
+    @property
+    def nodes(self) -> list[Node]:
+        return [n for layer in self.layers for n in layer]
+
+
+@dataclass(frozen=True)
+class OverlayStep:
+    """One step drawn over the free-run: from ``state`` (via ``outcome`` when the
+    robot changed the state) to ``next`` (``None`` at the end), labelled ``label``."""
+
+    state: StateKey
+    outcome: StateKey
+    next: StateKey | None
+    label: str
+
+
+def build_scene(system: DynamicSystem, start: StateKey, title: str, overlay: list[OverlayStep] = (),
+                overlay_title: str | None = None, names: dict | None = None) -> Scene:
+    names = dict(names or {})
+    clock = getattr(getattr(system, "scenario", None), "clock", None)
+    depth: dict = {start: 0}
+    frontier = [start]
+    edges: list[Edge] = []
+    while frontier:
+        nxt = []
+        for s in frontier:
+            for t in sorted(system.successors(s), key=lambda x: sorted(system.atoms(x))):
+                edges.append(Edge(s, t, "free"))
+                if t not in depth:
+                    depth[t] = depth[s] + 1
+                    nxt.append(t)
+                    if len(depth) > MAX_STATES:
+                        raise InputError(None, "graph", f"the free-run from {system.label(start)} reaches more than "
+                                                        f"{MAX_STATES} states; too many to draw")
+        frontier = nxt
+    overlaid = set()
+    for i, step in enumerate(overlay):
+        overlaid.update(x for x in (step.state, step.outcome, step.next) if x is not None)
+        base = depth.get(step.state, i)
+        depth.setdefault(step.state, base)
+        depth.setdefault(step.outcome, base)
+        if step.outcome != step.state:
+            edges.append(Edge(step.state, step.outcome, "robot", step.label))
+        if step.next is not None:
+            depth.setdefault(step.next, base + 1)
+            edges.append(Edge(step.outcome, step.next, "overlay", "" if step.outcome != step.state else step.label))
+
+    def layer_of(s) -> int:
+        return clock.time_of(system.atoms(s)) if clock is not None else depth[s]
+
+    states = list(depth)
+    hidden = (lambda a: a.partition("(")[0] == clock.atom) if clock is not None else (lambda a: False)
+    common = frozenset.intersection(*(frozenset(system.atoms(s)) for s in states))
+    counter = 0
+    for s in sorted(states, key=lambda x: sorted(system.atoms(x))):
+        if s not in names:
+            own = getattr(system, "name_of", lambda _: None)(s)
+            if own is None and not hasattr(system, "name_of"):
+                own = system.label(s)
+            if own is None:
+                counter += 1
+                own = f"u{counter}"
+            names[s] = own
+    by_layer: dict[int, list] = {}
+    for s in states:
+        by_layer.setdefault(layer_of(s), []).append(s)
+    order: dict = {}
+    layers = []
+    preds: dict = {}
+    for e in edges:
+        preds.setdefault(e.target, []).append(e.source)
+    for layer in sorted(by_layer):
+        def key(s):
+            placed = [order[p] for p in preds.get(s, []) if p in order]
+            return (sum(placed) / len(placed) if placed else -1, names[s])
+
+        members = sorted(by_layer[layer], key=key)
+        for i, s in enumerate(members):
+            order[s] = i
+        layers.append(tuple(
+            Node(s, names[s], layer, tuple(sorted(a for a in system.atoms(s) if a not in common and not hidden(a))),
+                 system.des(s), s in overlaid)
+            for s in members))
+    unique = list(dict.fromkeys(edges))
+    overlay_pairs = {(e.source, e.target) for e in unique if e.kind != "free"}
+    shown = [e for e in unique if e.kind != "free" or (e.source, e.target) not in overlay_pairs]
+    return Scene(title, "t" if clock is not None else "step", tuple(layers), tuple(shown), overlay_title)
+
+
+# -- overlays -----------------------------------------------------------------------------
+def run_overlay(loaded, pipeline, run, horizon: int) -> list[OverlayStep]:
+    """An observed run, each step labelled with what the run's mode chooses there."""
+    from ..report import decision_activity
+
+    system = loaded.system
+    states = [loaded.state(n) for n in run.states]
+    steps = []
+    for i, s in enumerate(states):
+        label = ""
+        if run.mode is not None:
+            decision = pipeline.decide(s, run.mode, horizon)
+            if decision.chosen is not None:
+                label = decision_activity(system, decision, decision.chosen)
+        steps.append(OverlayStep(s, s, states[i + 1] if i + 1 < len(states) else None, label))
+    return steps
+
+
+def trace_overlay(path: Path | str, system: DynamicSystem) -> tuple[list[OverlayStep], str]:
+    """A trace file written by ``proactive check --trace-out`` (format ``proactive-logic/trace@1``)."""
+    from ..loop.report import TRACE_FORMAT
+
+    file = str(path)
+    try:
+        data = json.loads(read_text(path))
+    except json.JSONDecodeError as error:
+        raise InputError(file, f"line {error.lineno} column {error.colno}", f"not valid JSON: {error.msg}") from None
+    except RecursionError:
+        raise InputError(file, None, "nested too deeply") from None
+    if not isinstance(data, dict) or data.get("format") != TRACE_FORMAT:
+        raise InputError(file, "format", f"expected a trace file of format {TRACE_FORMAT!r}")
+    steps = data.get("steps")
+    if not isinstance(steps, list) or not steps:
+        raise InputError(file, "steps", "expected a non-empty list of steps")
+    explicit = isinstance(system, ExplicitSystem)
+
+    def state_of(step: dict, key: str, place: str):
+        if explicit:  # an explicit system's states are its names
+            name = step.get("state" if key == "atoms" else "outcome")
+            if name not in system.states:
+                raise InputError(file, place, f"unknown state {name!r}")
+            return name
+        atoms = step.get(key)
+        if not isinstance(atoms, list) or not all(isinstance(a, str) for a in atoms):
+            raise InputError(file, f"{place}.{key}", "expected a list of atoms (strings)")
+        return _match_state(system, frozenset(atoms), file, f"{place}.{key}")
+
+    states, outcomes, labels = [], [], []
+    for i, step in enumerate(steps):
+        place = f"steps[{i}]"
+        if not isinstance(step, dict):
+            raise InputError(file, place, "expected an object")
+        states.append(state_of(step, "atoms", place))
+        outcomes.append(state_of(step, "outcome_atoms", place))
+        enacted = step.get("enacted")
+        label = enacted if isinstance(enacted, str) else ""
+        if label and step.get("heeded") is False:
+            label += " (not heeded)"
+        labels.append(label)
+    overlay = [OverlayStep(s, r, states[i + 1] if i + 1 < len(states) else None, labels[i])
+               for i, (s, r) in enumerate(zip(states, outcomes))]
+    title = (f"counterexample trace, policy {data.get('policy', '?')}, K = {data.get('lookahead', '?')}: "
+             f"{data.get('formula', '')}")
+    return overlay, title
+
+
+def _match_state(system, atoms: frozenset, file: str, place: str):
+    """A scenario state is its set of atoms; every atom must be one of the scenario's."""
+    from ..loop.check import _atom_problem
+
+    for a in sorted(atoms):
+        problem = _atom_problem(a, system)
+        if problem:
+            raise InputError(file, place, f"unknown atom {a!r}: {problem}")
+    return atoms

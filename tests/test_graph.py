@@ -1,0 +1,95 @@
+"""Pictures: the hiking graph as SVG, PNG and DOT, with a run or a trace drawn over it."""
+
+from __future__ import annotations
+
+import json
+import struct
+import xml.etree.ElementTree as ET
+
+import pytest
+
+from conftest import HIKING
+from proactive_logic.cli import main
+from proactive_logic.picture.scene import des_colour
+from fractions import Fraction
+
+SVG_NS = "{http://www.w3.org/2000/svg}"
+
+
+def svg_texts(path) -> str:
+    root = ET.parse(path).getroot()
+    assert root.tag == f"{SVG_NS}svg"
+    return " ".join(t.text or "" for t in root.iter(f"{SVG_NS}text"))
+
+
+def test_the_hiking_graph_as_svg_shows_every_state_of_the_run(tmp_path, hiking):
+    out = tmp_path / "table4.svg"
+    assert main(["graph", str(HIKING), "--run", "table4", "-o", str(out)]) == 0
+    assert 20_000 < out.stat().st_size < 2_000_000
+    text = svg_texts(out)
+    for name in [*hiking.scenario.run("table4").states, "s1.1", "s4.3"]:
+        assert name in text.split()
+    assert "Des" in text and "t = 4" in text
+    assert "warn the human of the weather" in text  # the robot's choice at s2.0' is on its edge
+
+
+def test_the_hiking_graph_as_png(tmp_path):
+    out = tmp_path / "hiking.png"
+    assert main(["graph", str(HIKING), "-o", str(out)]) == 0
+    data = out.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and data[12:16] == b"IHDR"
+    width, height = struct.unpack(">II", data[16:24])
+    assert 800 < width < 6000 and 400 < height < 4000
+    assert len(data) > 30_000
+
+
+def test_dot_and_a_counterexample_trace(tmp_path, capsys):
+    trace = tmp_path / "hail.json"
+    assert main(["check", str(HIKING), "--policy", "hirr", "--checker", "explicit", "--trace-out", str(trace),
+                 "--property", "!(!did(warn) U (outside(user) & current_weather(hail)))"]) == 1
+    dot = tmp_path / "hail.dot"
+    assert main(["graph", str(HIKING), "--trace", str(trace), "-o", str(dot)]) == 0
+    text = dot.read_text()
+    assert text.startswith('digraph "hiking: counterexample trace"')
+    assert "rank=same" in text and 'label="gather(water_bottle)"' in text and "style=dashed" in text
+    for s in json.loads(trace.read_text())["steps"]:
+        if s["name"]:
+            assert f'label="{s["name"]}\\n' in text
+    svg = tmp_path / "hail.svg"
+    assert main(["graph", str(HIKING), "--trace", str(trace), "-o", str(svg)]) == 0
+    assert "gather(water_bottle)" in svg_texts(svg)
+
+
+def test_the_colour_scale_is_fixed():
+    assert des_colour(Fraction(0)) == "#d73027"
+    assert des_colour(Fraction(1, 2)) == "#fee08b"
+    assert des_colour(Fraction(1)) == "#1a9850"
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["-o", "x.gif"], "cannot tell the format"),
+    (["-o", "x.svg", "--run", "nope"], "no observed run labelled 'nope'"),
+    (["-o", "x.svg", "--run", "table4", "--trace", "t.json"], "either an observed run"),
+    (["-o", "x.svg", "--trace", "missing.json"], "missing.json: no such file"),
+    (["-o", "x.svg", "--state", "s9"], "unknown state"),
+    (["-o", "nodir/x.svg"], "does not exist"),
+])
+def test_graph_bad_input(tmp_path, monkeypatch, argv, message, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["graph", str(HIKING), *argv]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+    assert not list(tmp_path.glob("x.*"))
+
+
+def test_graph_bad_trace_files(tmp_path, capsys):
+    cases = {"{": "not valid JSON", '{"format": "x"}': "expected a trace file",
+             '{"format": "proactive-logic/trace@1", "steps": []}': "steps",
+             '{"format": "proactive-logic/trace@1", "steps": [{"atoms": ["flying(user)"]}]}': "unknown atom 'flying(user)'",
+             '{"format": "proactive-logic/trace@1", "steps": [{"atoms": 3}]}': "steps[0].atoms"}
+    for text, message in cases.items():
+        f = tmp_path / "t.json"
+        f.write_text(text)
+        assert main(["graph", str(HIKING), "--trace", str(f), "-o", str(tmp_path / "x.svg")]) == 2
+        err = capsys.readouterr().err
+        assert message in err and str(f) in err and err.count("\n") == 1
