@@ -93,3 +93,13 @@ def test_graph_bad_trace_files(tmp_path, capsys):
         assert main(["graph", str(HIKING), "--trace", str(f), "-o", str(tmp_path / "x.svg")]) == 2
         err = capsys.readouterr().err
         assert message in err and str(f) in err and err.count("\n") == 1
+
+
+def test_written_files_get_the_usual_permissions(tmp_path):
+    import os
+
+    out = tmp_path / "hiking.dot"
+    assert main(["graph", str(HIKING), "-o", str(out)]) == 0
+    mask = os.umask(0)
+    os.umask(mask)
+    assert out.stat().st_mode & 0o777 == 0o666 & ~mask

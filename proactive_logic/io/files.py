@@ -36,6 +36,9 @@ def write_atomically(path: Path | str, text: str | bytes) -> None:
     except OSError as error:
         raise InputError(str(path), None, f"cannot write here: {error.strerror or error}") from None
     try:
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(tmp, 0o666 & ~mask)  # as open() would create it, not mkstemp's 0600
         binary = isinstance(text, bytes)
         with os.fdopen(fd, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8"})) as handle:
             handle.write(text)
