@@ -7,6 +7,7 @@ The most used names::
 
 __version__ = "0.1.0"
 
+from .builder import ScenarioBuilder  # noqa: E402
 from .conventions import DEFAULT, Conventions, DeadEnd  # noqa: E402
 from .eqm import Evaluation, Opportunity, ReferenceEngine, choose  # noqa: E402
 from .errors import ExitCode, InputError, ModelError, ProactiveError  # noqa: E402
@@ -20,5 +21,5 @@ __all__ = [
     "DEFAULT", "Conventions", "DeadEnd", "Evaluation", "Opportunity", "ReferenceEngine", "choose",
     "ExitCode", "InputError", "ModelError", "ProactiveError", "read_explicit_system", "write_explicit_system",
     "builtin_scenario", "load", "DynamicSystem", "ExplicitState", "ExplicitSystem", "Goal", "Literal",
-    "Scenario", "read_scenario", "ScenarioSystem", "explicit_slice",
+    "Scenario", "read_scenario", "ScenarioSystem", "explicit_slice", "ScenarioBuilder",
 ]

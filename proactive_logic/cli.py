@@ -13,7 +13,7 @@ from . import __version__
 from .eqm import ReferenceEngine
 from .errors import ExitCode, InputError, ProactiveError
 from .io.explicit_json import dumps_explicit_system
-from .io.files import write_atomically
+from .io.files import check_writable, write_atomically
 from .loading import Loaded, load, load_scenario
 from .conventions import NAMED as CONVENTIONS
 from .crosscheck import crosscheck
@@ -171,13 +171,16 @@ def cmd_check(args: argparse.Namespace) -> int:
     from .ltlf.syntax import parse
 
     loaded = load(args.system if args.system is not None else builtin_scenario())
-    for option, value in (("--trace-out", args.trace_out), ("--facts-out", args.facts_out)):
-        if value and args.all:
-            raise InputError(None, option, "works with one --property, not with --all")
+    for option, value in (("--trace-out", args.trace_out), ("--facts-out", args.facts_out), ("--lookahead", args.lookahead),
+                          ("--horizon", args.horizon), ("--state", args.state)):
+        if value is not None and args.all:
+            raise InputError(None, option, "works with one --property; with --all each expectation sets its own "
+                                           "(lookahead, horizon, start in the properties file)")
+    for output in (args.trace_out, args.facts_out):
+        if output is not None and output != "-":
+            check_writable(output)
     if args.property is not None and args.policy is None:
         raise InputError(None, "--policy", "give the policy whose loop --property is checked on")
-    start_name = _start(loaded, args)
-    start = loaded.state(start_name)
     system = loaded.system
     engine = _engine(loaded, args)
     pipeline = _pipeline(loaded, args) if loaded.scenario is not None else None
@@ -187,9 +190,11 @@ def cmd_check(args: argparse.Namespace) -> int:
         return loop_of(loaded, Policy(policy, K), engine, pipeline, mentions_intention(formula), _conventions(args))
 
     if args.property is not None:
+        start_name = _start(loaded, args)
+        start = loaded.state(start_name)
         formula = parse(args.property)
         loop = loop_for(args.policy, args.lookahead, formula)
-        check_vocabulary(formula, loop, (None, "--property"))
+        check_vocabulary(formula, loop, (None, "--property"), args.property)
         verdict = check(loop, start, formula, args.horizon, args.checker, args.solver_timeout, show_progress=True)
         if args.facts_out:
             from .loop.asp_check import loop_facts
@@ -197,45 +202,53 @@ def cmd_check(args: argparse.Namespace) -> int:
 
             facts, _, den = loop_facts(explore(loop, start, args.horizon), formula)
             H = verdict.horizon
-            write_atomically(args.facts_out, f"% proactive-logic loop facts for encodings/asp/loop.lp: {formula}\n"
-                                             f"% policy {verdict.policy}, K = {verdict.lookahead}, from {start_name}; "
-                                             f"values over den = {den}\n"
-                                             f"% run: python -m proactive_logic.loop.asp_check {args.facts_out} {H}\n" + facts)
-            print(f"wrote {args.facts_out}", file=sys.stderr)
+            _write(args.facts_out, f"% proactive-logic loop facts for encodings/asp/loop.lp: {formula}\n"
+                                   f"% policy {verdict.policy}, K = {verdict.lookahead}, from {start_name}; "
+                                   f"values over den = {den}\n"
+                                   f"% run: python -m proactive_logic.loop.asp_check {args.facts_out} {H}\n" + facts)
         if args.trace_out and not verdict.holds:
-            write_atomically(args.trace_out, json.dumps(trace_json(system, verdict, loaded.source, start_name), indent=2) + "\n")
+            _write(args.trace_out, json.dumps(trace_json(system, verdict, loaded.source, start_name), indent=2) + "\n")
         if args.json:
             _print_json(verdict_json(system, verdict, loaded.source, start_name))
         else:
             print(verdict_line(verdict, start_name))
             if verdict.counterexample is not None:
                 print(counterexample_table(system, verdict.counterexample))
-        if args.trace_out:
-            print(f"wrote {args.trace_out}" if not verdict.holds else f"no counterexample; {args.trace_out} not written",
-                  file=sys.stderr)
+        if args.trace_out and verdict.holds:
+            print(f"no counterexample; {args.trace_out} not written", file=sys.stderr)
         return ExitCode.OK if verdict.holds else ExitCode.NEGATIVE
 
-    file = Path(args.properties) if args.properties else Path(loaded.scenario.directory if loaded.scenario else ".") / PROPERTIES_FILE
+    if args.properties:
+        file = Path(args.properties)
+    elif loaded.scenario is not None:
+        file = loaded.scenario.directory / PROPERTIES_FILE
+    else:
+        raise InputError(loaded.source, "--properties", "an explicit system has no scenario directory: give --properties FILE")
     properties = read_properties(file)
+    initial = loaded.scenario.initial if loaded.scenario else None
     jobs = []
     for prop in properties:
         for e in prop.expectations:
             if args.policy is None or e.policy == args.policy:
-                if e.start is not None:
-                    try:
-                        loaded.state(e.start)
-                    except InputError as error:
-                        raise InputError(str(file), prop.place.replace(".formula", ".expect"), error.problem) from None
-                loop = loop_for(e.policy, e.lookahead if args.lookahead is None else args.lookahead, prop.formula)
-                check_vocabulary(prop.formula, loop, (str(file), prop.place))
+                place = prop.place.replace(".formula", ".expect")
+                if e.start is None and initial is None:
+                    raise InputError(str(file), place, "give start: this system has no initial state")
+                try:
+                    loaded.state(e.start or initial)
+                except InputError as error:
+                    raise InputError(str(file), place, error.problem) from None
+                loop = loop_for(e.policy, e.lookahead, prop.formula)
+                check_vocabulary(prop.formula, loop, (str(file), prop.place), prop.text)
                 jobs.append((prop, e, loop))
+    if not jobs:
+        raise InputError(str(file), None, f"no expected outcome for policy {args.policy}")
     rows, records, ok = [], [], True
-    progress = Progress(len(jobs), "check --all")
+    progress = Progress(len(jobs), "check --all").__enter__()
     for prop, e, loop in jobs:
-        progress.advance(note=f"{prop.name} ({e.policy})")
-        horizon = args.horizon if args.horizon is not None else e.horizon
-        here = e.start if e.start is not None and args.state is None else start_name
-        verdict = check(loop, loaded.state(here), prop.formula, horizon, args.checker, args.solver_timeout)
+        progress.working_on(f"{prop.name} ({e.policy})")
+        here = e.start if e.start is not None else initial
+        verdict = check(loop, loaded.state(here), prop.formula, e.horizon, args.checker, args.solver_timeout)
+        progress.advance()
         good = verdict.word == e.outcome
         ok = ok and good
         records.append({"property": prop.name, "says": prop.says, "expected": e.outcome, "as_expected": good,
@@ -243,9 +256,9 @@ def cmd_check(args: argparse.Namespace) -> int:
         rows.append([prop.name, verdict.policy, here, str(verdict.lookahead), str(verdict.horizon),
                      verdict.word + ("" if good else f" (EXPECTED {e.outcome.upper()})"), str(verdict.traces),
                      str(verdict.states), f"{verdict.seconds:.2f} s"])
-    progress.__exit__()
+    progress.__exit__(None, None, None)
     if args.json:
-        _print_json({"source": loaded.source, "properties": str(file), "start": start_name, "checks": records,
+        _print_json({"source": loaded.source, "properties": str(file), "checks": records,
                      "all_as_expected": ok})
     else:
         print(f"{file}: {len(properties)} properties, {len(records)} checks")
@@ -264,10 +277,11 @@ def cmd_graph(args: argparse.Namespace) -> int:
                                             f"or a name ending in .svg, .png or .dot")
     if args.run and args.trace:
         raise InputError(None, "--trace", "draw either an observed run (--run) or a trace (--trace), not both")
+    if args.state and (args.run or args.trace):
+        raise InputError(None, "--state", "a run or a trace starts where it starts; --state is for the free-run alone")
+    check_writable(args.output)
     loaded = load(args.system if args.system is not None else builtin_scenario())
     system = loaded.system
-    start_name = _start(loaded, args)
-    start = loaded.state(start_name)
     name = loaded.scenario.name if loaded.scenario else Path(loaded.source).stem
     overlay, overlay_title = [], None
     if args.run:
@@ -278,16 +292,15 @@ def cmd_graph(args: argparse.Namespace) -> int:
         overlay = run_overlay(loaded, _pipeline(loaded, args), run, horizon)
         overlay_title = f"observed run {run.label}" + (f", the robot's choices in mode {run.mode} (K = {horizon})"
                                                        if run.mode else "")
-        start = overlay[0].state
+        title = f"{name}: observed run {run.label}"
     elif args.trace:
         overlay, overlay_title = trace_overlay(args.trace, system)
-        start = overlay[0].state
-    title = f"{name}: the free-run from {system.label(start)}"
-    if overlay_title:
-        title = f"{name}: {overlay_title.split(',')[0]}"
+        title = f"{name}: counterexample trace"
+    else:
+        title = f"{name}: the free-run from {_start(loaded, args)}"
+    start = overlay[0].state if overlay else loaded.state(_start(loaded, args))
     scene = build_scene(system, start, title, overlay, overlay_title)
-    data = render(scene, fmt)
-    write_atomically(args.output, data)
+    write_atomically(args.output, render(scene, fmt))
     print(f"wrote {args.output} ({fmt}, {len(scene.nodes)} states, {len(scene.edges)} edges)", file=sys.stderr)
     return ExitCode.OK
 
@@ -322,17 +335,35 @@ def cmd_export_facts(args: argparse.Namespace) -> int:
     header = (f"% proactive-logic facts for {programs}, from {loaded.source}\n"
               f"% run: python -m clingo {programs} {args.output} -c horizon={horizon} -c den={d}\n")
     text = header + facts
-    if args.output == "-":
-        sys.stdout.write(text)
-    else:
-        write_atomically(args.output, text)
-        print(f"wrote {args.output}", file=sys.stderr)
+    _write(args.output, text)
     return ExitCode.OK
+
+
+def _prove_one(t, args: argparse.Namespace, rows: list, records: list) -> None:
+    """One theorem of ``proactive prove``: its row and its JSON record."""
+    from .prover import Refuted, Unknown, prove
+
+    out_dir = Path(args.output_dir)
+    try:
+        proof = prove(t, args.bound, args.horizon, out_dir, args.solver_timeout)
+        outcome, scope, z3_answer, cvc5_answer, seconds, file = "proved", proof.scope, "unsat", "unsat", proof.seconds, None
+    except Refuted as refuted:
+        outcome, scope, z3_answer, cvc5_answer, seconds, file = "refuted", refuted.scope, "sat", "sat", refuted.seconds, str(refuted.file)
+    except Unknown as unknown:
+        answers = ("unknown", "-") if unknown.solver == "z3" else ("-", "unknown")
+        outcome, scope, (z3_answer, cvc5_answer), seconds, file = "unknown", f"N = {args.bound}, K <= {args.horizon}", answers, 0.0, str(unknown.file)
+    good = outcome == t.expected
+    records.append({"theorem": t.name, "statement": t.statement, "conventions": t.conventions.name, "scope": scope,
+                    "z3": z3_answer, "cvc5": cvc5_answer, "outcome": outcome, "expected": t.expected,
+                    "as_expected": good, "seconds": round(seconds, 3),
+                    "counterexample": file if outcome == "refuted" else None,
+                    "query": file if outcome == "unknown" else None, "note": t.note})
+    rows.append([t.name, scope, z3_answer, cvc5_answer, f"{seconds:.1f} s",
+                 outcome + ("" if good else f" (EXPECTED {t.expected.upper()})") + (f"\n{file}" if file else "")])
 
 
 def cmd_prove(args: argparse.Namespace) -> int:
     from .proofs.catalogue import CATALOGUE
-    from .prover import Refuted, Unknown, prove
 
     theorems = CATALOGUE
     if args.theorem:
@@ -343,29 +374,13 @@ def cmd_prove(args: argparse.Namespace) -> int:
         for t in CATALOGUE:
             print(f"{t.name}: {t.statement} [{t.conventions.name}; expected {t.expected}]")
         return ExitCode.OK
-    out_dir = Path(args.output_dir)
-    rows, records, ok = [], [], True
-    progress = Progress(len(theorems), "prove")
-    for t in theorems:
-        progress.advance(note=t.name)
-        try:
-            proof = prove(t, args.bound, args.horizon, out_dir, args.solver_timeout)
-            outcome, scope, z3_answer, cvc5_answer, seconds, file = "proved", proof.scope, "unsat", "unsat", proof.seconds, None
-        except Refuted as refuted:
-            outcome, scope, z3_answer, cvc5_answer, seconds, file = "refuted", refuted.scope, "sat", "sat", refuted.seconds, str(refuted.file)
-        except Unknown as unknown:
-            answers = ("unknown", "-") if unknown.solver == "z3" else ("-", "unknown")
-            outcome, scope, (z3_answer, cvc5_answer), seconds, file = "unknown", f"N = {args.bound}, K <= {args.horizon}", answers, 0.0, str(unknown.file)
-        good = outcome == t.expected
-        ok = ok and good
-        records.append({"theorem": t.name, "statement": t.statement, "conventions": t.conventions.name, "scope": scope,
-                        "z3": z3_answer, "cvc5": cvc5_answer, "outcome": outcome, "expected": t.expected,
-                        "as_expected": good, "seconds": round(seconds, 3),
-                        "counterexample": file if outcome == "refuted" else None,
-                        "query": file if outcome == "unknown" else None, "note": t.note})
-        rows.append([t.name, scope, z3_answer, cvc5_answer, f"{seconds:.1f} s",
-                     outcome + ("" if good else f" (EXPECTED {t.expected.upper()})") + (f"\n{file}" if file else "")])
-    progress.__exit__()
+    rows, records = [], []
+    with Progress(len(theorems), "prove") as progress:
+        for t in theorems:
+            progress.working_on(t.name)
+            _prove_one(t, args, rows, records)
+            progress.advance()
+    ok = all(r["as_expected"] for r in records)
     if args.json:
         _print_json({"bound": args.bound, "horizon": args.horizon, "theorems": records, "all_as_expected": ok})
     else:
@@ -382,12 +397,17 @@ def cmd_export(args: argparse.Namespace) -> int:
     roots = [system.state_named(n) for n in loaded.scenario.states]
     names = {system.state_named(n): n for n in loaded.scenario.states}
     text = dumps_explicit_system(explicit_slice(system, roots, horizon, names))
-    if args.output == "-":
+    _write(args.output, text)
+    return ExitCode.OK
+
+
+def _write(output: str, text: str) -> None:
+    """An output file, or standard output for ``-``."""
+    if output == "-":
         sys.stdout.write(text)
     else:
-        write_atomically(args.output, text)
-        print(f"wrote {args.output}", file=sys.stderr)
-    return ExitCode.OK
+        write_atomically(output, text)
+        print(f"wrote {output}", file=sys.stderr)
 
 
 def _print_json(data: object) -> None:

@@ -1,4 +1,4 @@
-"""Running clingo under a time limit: one place that turns clingo's failures into errors.
+"""Running clingo (and any search) under a time limit: one place that turns failures into errors.
 
 A grounding error, an interrupted solve or a timeout raises
 :class:`~proactive_logic.errors.SolverError` / ``SolverTimeout``; none of them

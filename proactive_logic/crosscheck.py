@@ -50,11 +50,13 @@ def _chosen_text(ev) -> str:
 
 def crosscheck(system: DynamicSystem, engines: list[Engine], states: list, horizon: int, progress=None) -> Report:
     report = Report([e.name for e in engines])
+    if progress is not None:
+        progress.working_on("solving every state")
     for engine in engines:
         prepare(engine, states, horizon)
     for state in states:
         if progress is not None:
-            progress.advance(note=system.label(state))
+            progress.working_on(system.label(state))
         label = system.label(state)
         report.states += 1
         tables = []
@@ -77,4 +79,6 @@ def crosscheck(system: DynamicSystem, engines: list[Engine], states: list, horiz
         chosen = [_chosen_text(ev) for ev in evaluations]
         if any(c != chosen[0] for c in chosen):
             report.mismatches.append(Mismatch(label, None, "chosen", None, dict(zip(report.engines, chosen))))
+        if progress is not None:
+            progress.advance()
     return report

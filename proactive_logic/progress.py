@@ -2,35 +2,63 @@
 
 It draws only when standard error is a terminal, and only once the work has
 run for ``delay`` seconds (2 by default), so quick commands, pipes, files and
-CI logs never see it; it erases itself when done.
+CI logs never see it.  A background ticker redraws it twice a second, so a
+single long item (one proof at a large bound, the planner calls of a loop)
+still shows time passing; it erases itself when done.  ``done/total`` counts
+finished items; the note names the one in progress.
 """
 
 from __future__ import annotations
 
 import sys
+import threading
 import time
 from typing import TextIO
 
 WIDTH = 28
+LINE = 100
 
 
 class Progress:
     def __init__(self, total: int, what: str, stream: TextIO | None = None, delay: float = 2.0,
-                 enabled_here: bool = True) -> None:
+                 enabled_here: bool = True, tick: float = 0.5) -> None:
         self.total = max(total, 1)
         self.what = what
         self.stream = stream if stream is not None else sys.stderr
         self.enabled = enabled_here and bool(getattr(self.stream, "isatty", lambda: False)())
         self.delay = delay
+        self.tick = tick
         self.start = time.monotonic()
         self.done = 0
+        self.note = ""
         self.drawn = False
+        self._lock = threading.Lock()
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
 
     def __enter__(self) -> "Progress":
+        if self.enabled:
+            self._thread = threading.Thread(target=self._ticker, daemon=True)
+            self._thread.start()
         return self
 
-    def advance(self, step: int = 1, note: str = "") -> None:
+    def working_on(self, note: str) -> None:
+        """Name the item now in progress."""
+        self.note = note
+        self._draw()
+
+    def advance(self, step: int = 1, note: str | None = None) -> None:
+        """One more item finished (``note``: the next one, if known)."""
         self.done = min(self.done + step, self.total)
+        if note is not None:
+            self.note = note
+        self._draw()
+
+    def _ticker(self) -> None:
+        while not self._stop.wait(self.tick):
+            self._draw()
+
+    def _draw(self) -> None:
         if not self.enabled:
             return
         elapsed = time.monotonic() - self.start
@@ -38,12 +66,19 @@ class Progress:
             return
         filled = WIDTH * self.done // self.total
         bar = "#" * filled + "." * (WIDTH - filled)
-        line = f"\r{self.what} [{bar}] {self.done}/{self.total} {elapsed:.0f} s {note}"[:100]
-        self.stream.write(line.ljust(100))
-        self.stream.flush()
-        self.drawn = True
+        line = f"\r{self.what} [{bar}] {self.done}/{self.total} {elapsed:.0f} s {self.note}"[:LINE]
+        with self._lock:
+            if self._stop.is_set():
+                return
+            self.stream.write(line.ljust(LINE))
+            self.stream.flush()
+            self.drawn = True
 
     def __exit__(self, *exc) -> None:
-        if self.drawn:
-            self.stream.write("\r" + " " * 100 + "\r")
-            self.stream.flush()
+        with self._lock:
+            self._stop.set()
+            if self.drawn:
+                self.stream.write("\r" + " " * LINE + "\r")
+                self.stream.flush()
+        if self._thread is not None:
+            self._thread.join()

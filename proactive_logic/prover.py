@@ -142,6 +142,8 @@ def _z3(text: str, timeout: float | None) -> tuple[str, z3.ModelRef | None, str]
         solver.set("timeout", int(timeout * 1000))
     solver.from_string(text)
     verdict = solver.check()
+    if verdict == z3.unknown and solver.reason_unknown() in ("canceled", "interrupted from keyboard"):
+        raise KeyboardInterrupt  # z3 caught Ctrl-C itself: stop, as the user asked, not "unknown"
     if verdict == z3.sat:
         return "sat", solver.model(), ""
     return str(verdict), None, solver.reason_unknown() if verdict == z3.unknown else ""

@@ -300,3 +300,104 @@ def test_facts_out_runs_with_nothing_but_clingo(tmp_path, capsys):
                               capture_output=True, text=True)
         assert done.returncode == expected, done.stderr
         assert ("shortest violating trace (5 positions)" if expected else "the formula holds") in done.stdout
+
+
+# -- review fixes -----------------------------------------------------------------------------
+def test_ignorable_is_decided_per_turn_in_both_checkers():
+    from proactive_logic.loop.closed_loop import Turn
+
+    S = lambda n, a=(): ExplicitState(n, frozenset(a), Fraction(1))  # noqa: E731
+    system = ExplicitSystem({"a": S("a"), "b": S("b"), "ga": S("ga"), "gb": S("gb", ["done"]), "end": S("end")},
+                            {"a": frozenset({"b"}), "ga": frozenset({"b"}), "b": frozenset({"end"}),
+                             "gb": frozenset({"end"})},
+                            {"gather(x)": {"a": frozenset({"ga"}), "b": frozenset({"gb"})}}, 1)
+    loop = ClosedLoop(system, Policy("none", 0))
+    # the same action name: ignorable at a (EqM's scheme), not at b (HIRR's takeover)
+    loop._turns["a"] = Turn("a", None, "gather(x)", frozenset({"ga"}), True, Fraction(1), None, "eqm gather")
+    loop._turns["b"] = Turn("b", None, "gather(x)", frozenset({"gb"}), False, Fraction(1), None, "hirr gather")
+    loop.fresh = lambda: loop  # the replay decides with these same turns
+    f = parse("F done")  # done holds in no decision state: every trace violates it
+    for checker in ("asp", "explicit"):
+        verdict = check(loop, "a", f, None, checker)  # replayed: a trace the loop cannot take would raise
+        assert [s.outcome for s in verdict.counterexample.steps][1] == "gb"
+
+
+def test_a_huge_horizon_stops_at_the_longest_trace(capsys):
+    # clingo is asked for traces up to the longest one (4 steps), not up to 100000
+    assert main(["check", str(HIKING), "--policy", "eqm", "--property", "G true", "--horizon", "100000"]) == 0
+    assert "H = 100000" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("formula, message", [
+    ("!" * 400 + "outside(user)", "nested too deeply"),
+    (" & ".join(["outside(user)"] * 500), "nested too deeply"),
+    ("F time(03)", "t in 0..4"),
+    ("G (outside(user) &\n   (dishes_dirty | ))", "line 2, column 20"),
+    ("G outside(usr)", "the agent objects: user"),
+])
+def test_more_bad_formulas(formula, message, capsys):
+    assert main(["check", str(HIKING), "--policy", "eqm", "--property", formula]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+
+
+def test_implication_needs_no_spaces():
+    assert parse("dishes_dirty->F outside(user)") == parse("dishes_dirty -> F outside(user)")
+    assert parse("water-bottle & a") == parse("(water-bottle) & a")
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--all", "-K", "2"], "--lookahead: works with one --property"),
+    (["--all", "--horizon", "1"], "--horizon: works with one --property"),
+    (["--all", "--state", "s1.0"], "--state: works with one --property"),
+    (["--all", "--policy", "hirr", "--properties", str(HIKING.parent / "medication" / "properties.toml")],
+     "no expected outcome for policy hirr"),
+])
+def test_all_refuses_what_would_change_the_expectations(argv, message, capsys):
+    target = HIKING.parent / "medication" if "medication" in " ".join(argv) else HIKING
+    assert main(["check", str(target), *argv]) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_outputs_are_checked_before_the_work(tmp_path, capsys):
+    facts = tmp_path / "f.lp"
+    assert main(["check", str(HIKING), "--policy", "none", "--property", WARNED, "--facts-out", str(facts),
+                 "--trace-out", str(tmp_path / "nodir" / "t.json")]) == 2
+    assert "does not exist" in capsys.readouterr().err and not facts.exists()
+    assert main(["check", str(HIKING), "--policy", "none", "--property", WARNED, "--trace-out", "-"]) == 1
+    out = capsys.readouterr().out
+    assert '"format": "proactive-logic/trace@1"' in out
+
+
+def test_an_explicit_system_needs_its_properties_file_named(tmp_path, capsys):
+    exported = tmp_path / "hiking.json"
+    assert main(["export", str(HIKING), "-o", str(exported)]) == 0
+    assert main(["check", str(exported), "--all", "--state", "s0"]) == 2  # --state refused with --all
+    capsys.readouterr()
+    assert main(["check", str(exported), "--all"]) == 2
+    assert "give --properties FILE" in capsys.readouterr().err
+    props = tmp_path / "p.toml"
+    props.write_text('format = "proactive-logic/properties@1"\n[[property]]\nname = "x"\n'
+                     'formula = "G !(outside(user) & current_weather(hail))"\n[[property.expect]]\nnone = "violated"\n')
+    assert main(["check", str(exported), "--all", "--properties", str(props)]) == 2
+    assert "property[0].expect: give start" in capsys.readouterr().err
+    props.write_text(props.read_text() + 'start = "s0"\n')
+    assert main(["check", str(exported), "--all", "--properties", str(props)]) == 0
+
+
+def test_the_explicit_checker_obeys_the_time_limit(capsys):
+    assert main(["check", str(HIKING), "--policy", "eqm", "--checker", "explicit", "--property", WARNED,
+                 "--solver-timeout", "0.000001"]) in (0, 4)  # a tiny search may finish before the first check
+    err = capsys.readouterr().err
+    assert err == "" or "took longer" in err
+
+
+def test_deep_alternations_agree():
+    # G F G F ... p: the explanation of the violation explains each (subformula, position) once
+    system = _system({"s0": ((), "1"), "s1": (("p",), "1"), "s2": ((), "1")},
+                     {"s0": ["s1", "s2"], "s1": ["s0"], "s2": ["s0"]}, {})
+    loop = ClosedLoop(system, Policy("none", 0))
+    f = parse("G F " * 16 + "p")
+    verdicts = [check(loop, "s0", f, 12, checker) for checker in ("asp", "explicit")]
+    assert not verdicts[0].holds and not verdicts[1].holds
+    assert verdicts[0].counterexample.reasons

@@ -103,3 +103,52 @@ def test_written_files_get_the_usual_permissions(tmp_path):
     mask = os.umask(0)
     os.umask(mask)
     assert out.stat().st_mode & 0o777 == 0o666 & ~mask
+
+
+def test_a_trace_that_the_scenario_cannot_take_is_refused(tmp_path, capsys):
+    trace = tmp_path / "hail.json"
+    assert main(["check", str(HIKING), "--policy", "none", "--trace-out", str(trace),
+                 "--property", "G !(outside(user) & current_weather(hail))"]) == 1
+    data = json.loads(trace.read_text())
+    broken = dict(data, steps=data["steps"][::-1])
+    bad = tmp_path / "reversed.json"
+    bad.write_text(json.dumps(broken))
+    assert main(["graph", str(HIKING), "--trace", str(bad), "-o", str(tmp_path / "x.svg")]) == 2
+    assert "steps[1]: not a free-run successor" in capsys.readouterr().err
+    skipped = dict(data, steps=[data["steps"][0], data["steps"][-1]])
+    bad.write_text(json.dumps(skipped))
+    assert main(["graph", str(HIKING), "--trace", str(bad), "-o", str(tmp_path / "x.svg")]) == 2
+    two = dict(data, steps=[dict(data["steps"][0], atoms=data["steps"][0]["atoms"] + ["time(3)"])])
+    bad.write_text(json.dumps(two))
+    assert main(["graph", str(HIKING), "--trace", str(bad), "-o", str(tmp_path / "x.svg")]) == 2
+    assert "exactly one time(t) atom, found 2" in capsys.readouterr().err
+    assert not (tmp_path / "x.svg").exists()
+
+
+def test_explicit_systems_cycles_and_the_start(tmp_path, capsys):
+    system = tmp_path / "cyc.json"
+    system.write_text(json.dumps({
+        "format": "proactive-logic/explicit-system@1",
+        "states": {"a": {"atoms": ["p"], "des": "1"}, "b": {"atoms": ["q"], "des": "0.2"}, "c": {"atoms": ["p", "q"], "des": "0.5"}},
+        "free_run": {"a": ["b"], "b": ["c", "b"], "c": ["a"]}, "actions": {"fix": {"b": ["a"]}}, "horizon": 1}))
+    trace = tmp_path / "t.json"
+    assert main(["check", str(system), "--state", "a", "--policy", "eqm", "--property", "G des > 0.5",
+                 "--horizon", "3", "--trace-out", str(trace)]) == 1
+    out = tmp_path / "cyc.svg"
+    assert main(["graph", str(system), "--trace", str(trace), "-o", str(out)]) == 0  # no --state needed
+    assert {"a", "b", "c"} <= set(svg_texts(out).split())
+    assert main(["graph", str(system), "-o", str(tmp_path / "free.png")]) == 2
+    assert "give the start state with --state" in capsys.readouterr().err
+    assert main(["graph", str(system), "--state", "a", "-o", str(tmp_path / "free.dot")]) == 0
+    dot = (tmp_path / "free.dot").read_text()
+    assert dot.count(" -> ") == 4  # a->b, b->b, b->c, c->a
+    assert main(["graph", str(HIKING), "--run", "table4", "--state", "s2.0", "-o", str(tmp_path / "y.svg")]) == 2
+    assert main(["graph", str(system), "--run", "table4", "-o", str(tmp_path / "y.svg")]) == 2
+    assert "observed runs are a scenario's" in capsys.readouterr().err
+
+
+def test_the_last_state_of_a_run_shows_the_robots_choice(tmp_path):
+    out = tmp_path / "t4.dot"
+    assert main(["graph", str(HIKING), "--run", "table4", "-o", str(out)]) == 0
+    text = out.read_text()
+    assert text.count("warn the human of the weather") == 2  # at s2.0' and, to its result, at s3.0

@@ -28,3 +28,13 @@ def test_silent_when_not_a_terminal_or_quick():
     with Progress(3, "check", stream=tty, delay=60) as p:
         p.advance()
     assert tty.getvalue() == ""
+
+
+def test_a_single_long_item_still_shows_time_passing():
+    import time
+
+    stream = Terminal()
+    with Progress(1, "prove", stream=stream, delay=0, tick=0.01) as p:
+        p.working_on("one long theorem")
+        time.sleep(0.1)
+    assert stream.getvalue().count("one long theorem") >= 3  # redrawn by the ticker, not only by advance()

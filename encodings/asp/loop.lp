@@ -8,7 +8,7 @@
 %   state(S)                S is a decision state some trace reaches within the horizon
 %   chooses(S,A)            the policy enacts action A at S now (did(A) holds at S)
 %   result(S,A,R)           R is a result of enacting A at S
-%   ignorable(A)            the human may ignore A (a communication): S itself is an outcome too
+%   ignorable(S)            the human may ignore what the robot enacts at S: S itself is an outcome too
 %   free(R,T)               T is a free-run successor of R
 %   holds(S,P)              atom P (a string) holds in S (only the formula's atoms are listed)
 %   intends(S,G)            Algorithm 1 recognizes goal G at S
@@ -30,7 +30,7 @@
 #program base.
 acts(S) :- chooses(S,_).
 after(S,R) :- chooses(S,A), result(S,A,R).
-after(S,S) :- chooses(S,A), ignorable(A).
+after(S,S) :- chooses(S,_), ignorable(S).
 after(S,S) :- state(S), not acts(S).
 continues(R) :- free(R,_).
 at(0,S) :- init(S).

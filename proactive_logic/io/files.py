@@ -23,14 +23,24 @@ def read_text(path: Path | str) -> str:
         raise InputError(str(path), None, error.strerror or str(error)) from None
 
 
-def write_atomically(path: Path | str, text: str | bytes) -> None:
-    """Write ``text`` (or bytes) to ``path`` through a temporary file and a rename."""
+def check_writable(path: Path | str) -> Path:
+    """The directory of ``path``, after checking that a file can be written there
+    (call it before long work, so that a bad output name fails first)."""
     path = Path(path)
     directory = path.parent if str(path.parent) else Path(".")
     if not directory.is_dir():
         raise InputError(str(path), None, f"directory {str(directory)!r} does not exist")
     if path.is_dir():
         raise InputError(str(path), None, "is a directory, expected a file name")
+    if not os.access(directory, os.W_OK):
+        raise InputError(str(path), None, f"cannot write in directory {str(directory)!r}")
+    return directory
+
+
+def write_atomically(path: Path | str, text: str | bytes) -> None:
+    """Write ``text`` (or bytes) to ``path`` through a temporary file and a rename."""
+    path = Path(path)
+    directory = check_writable(path)
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
     except OSError as error:

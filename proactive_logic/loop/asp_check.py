@@ -99,7 +99,7 @@ def loop_facts(graph: LoopGraph, formula: Formula) -> tuple[str, list, int]:
             lines.append(f"chooses({i},{a}).")
             lines.extend(f"result({i},{a},{n(r)})." for r in loop.order(turn.results))
             if turn.ignorable:
-                lines.append(f"ignorable({a}).")
+                lines.append(f"ignorable({i}).")
         for r in loop.order(turn.outcomes):
             lines.extend(f"free({n(r)},{n(t)})." for t in loop.order(loop.successors(r)))
     lines.extend(formula_facts(formula, den, lambda d: {a for a in enacted if d.matches(a)})[0])
@@ -112,15 +112,16 @@ def loop_facts(graph: LoopGraph, formula: Formula) -> tuple[str, list, int]:
 def find_violation(graph: LoopGraph, formula: Formula, timeout: float | None = None, progress=None) -> Trace | None:
     """A shortest maximal trace on which ``formula`` fails, or ``None`` when it holds on all."""
     facts, states, _ = loop_facts(graph, formula)
-    found = solve_incrementally(facts, graph.horizon, timeout, progress)
+    found = solve_incrementally(facts, graph.horizon, timeout, progress, last=len(graph.positions) - 1)
     return None if found is None else _trace(found[1], states, found[0])
 
 
 def solve_incrementally(facts: str, horizon: int, timeout: float | None = None,
-                        progress=None) -> tuple[int, list] | None:
+                        progress=None, last: int | None = None) -> tuple[int, list] | None:
     """``loop.lp`` on ``facts``: base and check(0), then step(t) and check(t) for
     t = 1..H, solving with query(t) true each time.  The first answer set, with
-    its last position t, or ``None`` when there is none up to H."""
+    its last position t, or ``None`` when there is none up to H.  ``last`` is the
+    deepest position any trace reaches (every trace has ended there), if known."""
     import clingo
 
     deadline = Deadline(timeout, ENGINE)
@@ -130,7 +131,7 @@ def solve_incrementally(facts: str, horizon: int, timeout: float | None = None,
         ctl.add("base", [], facts)
     except RuntimeError as error:
         raise clingo_run.grounding_failed(ENGINE, messages, error) from None
-    for t in range(horizon + 1):
+    for t in range(min(horizon, horizon if last is None else last) + 1):
         parts = [("base", [])] if t == 0 else [("step", [clingo.Number(t)])]
         try:
             ctl.ground(parts + [("check", [clingo.Number(t)])])
@@ -143,7 +144,7 @@ def solve_incrementally(facts: str, horizon: int, timeout: float | None = None,
             return t, found[0]
         ctl.release_external(query)
         if progress is not None:
-            progress.advance(note=f"no violation of length {t + 1}")
+            progress.advance(note=f"searching: no violation of length {t + 1}")
     return None
 
 

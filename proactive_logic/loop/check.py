@@ -12,7 +12,7 @@ import time
 from dataclasses import dataclass
 
 from ..errors import InputError
-from ..ltlf.syntax import Atom, Did, Formula, Intends
+from ..ltlf.syntax import Atom, Did, Formula, Intends, position
 from ..model import ExplicitSystem, StateKey
 from ..scenario.system import ScenarioSystem
 from . import asp_check, explicit_check
@@ -47,30 +47,40 @@ def find_violation(graph: LoopGraph, formula: Formula, checker: str, timeout: fl
     if checker == "asp":
         return asp_check.find_violation(graph, formula, timeout, progress)
     if checker == "explicit":
-        return explicit_check.find_violation(graph, formula)
+        return explicit_check.find_violation(graph, formula, timeout)
     raise InputError(None, "--checker", f"unknown checker {checker!r} (expected one of {', '.join(CHECKERS)})")
 
 
 def check(loop: ClosedLoop, start: StateKey, formula: Formula, horizon: int | None, checker: str = "asp",
           timeout: float | None = None, show_progress: bool = False) -> Verdict:
-    """The verdict; with ``show_progress`` a bar over the trace lengths clingo has cleared
-    (on a terminal, after two seconds)."""
+    """The verdict; with ``show_progress`` a bar (on a terminal, after two seconds) naming
+    the phase -- exploring the loop, searching, replaying -- and counting the trace
+    lengths clingo has cleared."""
     from ..progress import Progress
 
     began = time.perf_counter()
-    graph = explore(loop, start, horizon)
-    with Progress(graph.horizon + 1, "check", enabled_here=show_progress) as progress:
+    with Progress(1, "check", enabled_here=show_progress) as progress:
+        progress.working_on("exploring the loop (the policy decides at every state)")
+        graph = explore(loop, start, horizon)
+        progress.total = len(graph.positions)
+        progress.working_on(f"searching ({checker})")
         trace = find_violation(graph, formula, checker, timeout, progress)
-    counterexample = None if trace is None else replay(loop, start, graph.horizon, trace, formula, checker)
+        progress.working_on("replaying the counterexample")
+        counterexample = None if trace is None else replay(loop, start, graph.horizon, trace, formula, checker)
     return Verdict(formula, loop.policy.name, loop.policy.lookahead, graph.horizon, graph.bounded, checker,
                    trace is None, len(graph.decision_states), graph.states_covered(), graph.traces(), counterexample,
                    time.perf_counter() - began)
 
 
 # -- the vocabulary of a formula ------------------------------------------------------------
-def check_vocabulary(formula: Formula, loop: ClosedLoop, where: tuple[str | None, str]) -> None:
-    """Every atom, action and goal the formula names exists; else one line with the column."""
+def check_vocabulary(formula: Formula, loop: ClosedLoop, where: tuple[str | None, str], text: str = "") -> None:
+    """Every atom, action and goal the formula names exists; else one line with the column
+    (and the line, for a formula ``text`` of several lines)."""
     file, place = where
+
+    def at(f) -> str:
+        return position(text, f.line, f.column)
+
     system = loop.system
     actions = set(system.actions)
     scenario = system.scenario if isinstance(system, ScenarioSystem) else None
@@ -85,17 +95,17 @@ def check_vocabulary(formula: Formula, loop: ClosedLoop, where: tuple[str | None
         if isinstance(f, Atom):
             problem = _atom_problem(f.name, system)
             if problem:
-                raise InputError(file, place, f"column {f.column}: unknown atom {f.name!r}: {problem}")
+                raise InputError(file, place, f"{at(f)}: unknown atom {f.name!r}: {problem}")
         elif isinstance(f, Did):
             if f.action not in actions and f.action not in families:
                 shown = ", ".join(sorted(families))
-                raise InputError(file, place, f"column {f.column}: did({f.action}): the robot has no action "
+                raise InputError(file, place, f"{at(f)}: did({f.action}): the robot has no action "
                                               f"{f.action!r} (expected one of {shown}, or one of their instances)")
         elif isinstance(f, Intends):
             goals = [g.name for g in scenario.goals] if scenario is not None else []
             if f.goal not in goals:
                 expected = f"expected one of {', '.join(goals)}" if goals else "this system has no goals"
-                raise InputError(file, place, f"column {f.column}: intends({f.goal}): unknown goal ({expected})")
+                raise InputError(file, place, f"{at(f)}: intends({f.goal}): unknown goal ({expected})")
 
 
 def _atom_problem(atom: str, system) -> str | None:
@@ -104,8 +114,8 @@ def _atom_problem(atom: str, system) -> str | None:
         clock = scenario.clock
         name, _, rest = atom.partition("(")
         if clock is not None and name == clock.atom:
-            arg = rest.rstrip(")")
-            if not arg.lstrip("-").isdigit() or not clock.start <= int(arg) <= clock.end:
+            arg = rest[:-1] if rest.endswith(")") else "?"
+            if not arg.lstrip("-").isdigit() or str(int(arg)) != arg or not clock.start <= int(arg) <= clock.end:
                 return f"the clock atom is {clock.atom}(t) with t in {clock.start}..{clock.end}"
             return None
         return scenario.pddl.check_atom(atom)

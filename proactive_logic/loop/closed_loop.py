@@ -123,7 +123,7 @@ class ClosedLoop:
         evaluation = self.engine.evaluate(state, K)
         intention = None
         chosen: Opportunity | None = None
-        words = "nothing inferred"
+        words = "no robot" if policy.name == "none" else "nothing inferred"
         communication = False
         hirr_result = None
         if policy.name == "eqm":

@@ -9,14 +9,18 @@ violation was found is remembered, so each is explored once.
 
 from __future__ import annotations
 
+from ..clingo_run import Deadline
 from ..ltlf.semantics import TRUE, at_end, progress
 from ..ltlf.syntax import Formula
 from .graph import LoopGraph
 from .trace import Trace, TraceStep
 
 
-def find_violation(graph: LoopGraph, formula: Formula) -> Trace | None:
-    """A maximal trace on which ``formula`` fails at position 0, or ``None``."""
+def find_violation(graph: LoopGraph, formula: Formula, timeout: float | None = None) -> Trace | None:
+    """A maximal trace on which ``formula`` fails at position 0, or ``None``; a search
+    longer than ``timeout`` seconds raises ``SolverTimeout`` (never read as an answer)."""
+    deadline = Deadline(timeout, "check (explicit)")
+    steps = 0
     loop = graph.loop
     safe: set = set()
     # each frame: (state, position, obligation, pending (outcome, next state) pairs)
@@ -43,6 +47,9 @@ def find_violation(graph: LoopGraph, formula: Formula) -> Trace | None:
         return Trace((TraceStep(start, hit),))
     frames.append((start, 0, formula, todo))
     while frames:
+        steps += 1
+        if steps % 1024 == 0:
+            deadline.remaining("the search")
         state, position, obligation, todo = frames[-1]
         if not todo:
             frames.pop()

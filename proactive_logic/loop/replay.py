@@ -34,8 +34,10 @@ class ReplayedStep:
     outcome: StateKey
     turn: Turn
     observation: Observation
-    added: frozenset[str]      # atoms of the state not in the previous one
+    added: frozenset[str]      # the free-run's change: atoms of the state not in the state the previous step left
     removed: frozenset[str]
+    robot_added: frozenset[str]    # the robot's change: atoms of the outcome not in the state
+    robot_removed: frozenset[str]
 
     @property
     def heeded(self) -> bool | None:
@@ -51,6 +53,7 @@ class Counterexample:
     steps: tuple[ReplayedStep, ...]
     reasons: tuple[Reason, ...]
     ends_by: str  # "horizon" or "end of the free-run"
+    intentions: bool  # whether Algorithm 1 ran at every step (else ``intends`` is not observed)
 
 
 def replay(loop: ClosedLoop, start: StateKey, horizon: int, trace: Trace, formula: Formula,
@@ -79,12 +82,14 @@ def replay(loop: ClosedLoop, start: StateKey, horizon: int, trace: Trace, formul
             raise ReplayFailure(checker, f"the trace stops at step {i}, before the horizon {horizon}, "
                                          f"where the free-run goes on")
         atoms = frozenset(system.atoms(step.state))
+        after = frozenset(system.atoms(step.outcome))
         before = atoms if previous is None else previous
         steps.append(ReplayedStep(i, step.state, step.outcome, turn, ref.observation(step.state),
-                                  atoms - before, before - atoms))
-        previous = atoms
+                                  atoms - before, before - atoms, after - atoms, atoms - after))
+        previous = after
     observations = [s.observation for s in steps]
     if holds(formula, observations):
         raise ReplayFailure(checker, "the formula holds on the replayed trace")
     ends_by = "end of the free-run" if not ref.successors(steps[-1].outcome) else "horizon"
-    return Counterexample(formula, tuple(steps), tuple(explain(formula, observations)), ends_by)
+    intentions = ref.observe_intention or ref.policy.name in ("hirr", "integrated")
+    return Counterexample(formula, tuple(steps), tuple(explain(formula, observations)), ends_by, intentions)

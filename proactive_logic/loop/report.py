@@ -46,29 +46,36 @@ def _choice(o: Opportunity | None) -> str:
 
 
 def counterexample_table(system: DynamicSystem, cx: Counterexample) -> str:
+    """Step, state, what the free-run changed, Des, Eq, (the intention), what the robot
+    chose, why and what it changed, and which parts of the formula decide where."""
     rows = []
     reasons: dict[int, list[str]] = {}
     for r in cx.reasons:
         reasons.setdefault(r.position, []).append(r.text())
     clock = getattr(getattr(system, "scenario", None), "clock", None)
     hidden = (lambda a: a.partition("(")[0] == clock.atom) if clock is not None else (lambda a: False)
+
+    def diff(added, removed) -> list[str]:
+        return [f"+{a}" for a in sorted(added) if not hidden(a)] + [f"-{a}" for a in sorted(removed) if not hidden(a)]
+
     for step in cx.steps:
-        changed = [f"+{a}" for a in sorted(step.added) if not hidden(a)] + \
-                  [f"-{a}" for a in sorted(step.removed) if not hidden(a)]
         turn = step.turn
-        robot = turn.activity
+        robot = [turn.activity]
         if turn.chosen is not None:
-            robot += f"\n[{turn.chosen.action}: {_choice(turn.chosen)}]"
+            robot.append(f"[{turn.chosen.action}: {_choice(turn.chosen)}]")
         if step.heeded is False:
-            robot += "\nnot heeded"
+            robot.append("not heeded")
+        robot.extend(diff(step.robot_added, step.robot_removed))
         obs = step.observation
-        rows.append([
-            str(step.position), state_name(system, step.state), "\n".join(changed) or ("(start)" if step.position == 0 else "-"),
-            format_decimal(obs.des), format_decimal(obs.eq), obs.intends or "-", robot,
-            "\n".join(reasons.get(step.position, [])) or "",
-        ])
-    table = render(["step", "state", "changed", "Des", "Eq", "intention", "robot", "formula"], rows)
-    return f"{table}\nthe trace ends at step {len(cx.steps) - 1} ({cx.ends_by})"
+        row = [str(step.position), state_name(system, step.state),
+               "\n".join(diff(step.added, step.removed)) or ("(start)" if step.position == 0 else "-"),
+               format_decimal(obs.des), format_decimal(obs.eq)]
+        if cx.intentions:
+            row.append(obs.intends or "none")
+        rows.append(row + ["\n".join(robot), "\n".join(reasons.get(step.position, []))])
+    headers = ["step", "state", "free-run changed", "Des", "Eq"] + (["intention"] if cx.intentions else []) + \
+              ["robot: choice, why, effect", "formula"]
+    return f"{render(headers, rows)}\nthe trace ends at step {len(cx.steps) - 1} ({cx.ends_by})"
 
 
 def opportunity_json(o: Opportunity | None) -> dict | None:
@@ -91,6 +98,8 @@ def trace_json(system: DynamicSystem, v: Verdict, source: str, start: str) -> di
             "atoms": sorted(system.atoms(step.state)),
             "added": sorted(step.added),
             "removed": sorted(step.removed),
+            "robot_added": sorted(step.robot_added),
+            "robot_removed": sorted(step.robot_removed),
             "des": format_degree(obs.des),
             "eq": format_degree(obs.eq),
             "intends": obs.intends,
@@ -99,6 +108,7 @@ def trace_json(system: DynamicSystem, v: Verdict, source: str, start: str) -> di
             "enacted": step.turn.enacted,
             "heeded": step.heeded,
             "outcome": system.label(step.outcome),
+            "outcome_name": getattr(system, "name_of", lambda s: None)(step.outcome),
             "outcome_atoms": sorted(system.atoms(step.outcome)),
         })
     return {
@@ -110,6 +120,7 @@ def trace_json(system: DynamicSystem, v: Verdict, source: str, start: str) -> di
         "horizon": v.horizon,
         "formula": str(v.formula),
         "ends_by": cx.ends_by,
+        "intentions_recognized": cx.intentions,
         "steps": steps,
         "reasons": [{"step": r.position, "formula": str(r.formula), "value": r.value, "note": r.note or None}
                     for r in cx.reasons],

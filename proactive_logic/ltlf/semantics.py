@@ -59,17 +59,22 @@ def is_proposition(f: Formula) -> bool:
 
 
 # -- the definition ---------------------------------------------------------------------
-def holds(f: Formula, trace: Sequence[Observation], i: int = 0) -> bool:
-    """``trace, i |= f``, straight from the table above."""
-    n = len(trace)
-    memo: dict[tuple[Formula, int], bool] = {}
+class Evaluator:
+    """The definition on one trace, memoised per (subformula, position)."""
 
-    def sat(g: Formula, j: int) -> bool:
-        key = (g, j)
-        if key in memo:
-            return memo[key]
+    def __init__(self, trace: Sequence[Observation]) -> None:
+        self.trace = trace
+        self.n = len(trace)
+        self.memo: dict[tuple[int, int], bool] = {}  # keyed by the node's identity: the tree is fixed
+
+    def sat(self, g: Formula, j: int) -> bool:
+        key = (id(g), j)
+        found = self.memo.get(key)
+        if found is not None:
+            return found
+        sat, n = self.sat, self.n
         if is_proposition(g):
-            v = proposition(g, trace[j])
+            v = proposition(g, self.trace[j])
         elif isinstance(g, Not):
             v = not sat(g.arg, j)
         elif isinstance(g, And):
@@ -80,20 +85,42 @@ def holds(f: Formula, trace: Sequence[Observation], i: int = 0) -> bool:
             v = (not sat(g.left, j)) or sat(g.right, j)
         elif isinstance(g, Next):
             v = j + 1 < n and sat(g.arg, j + 1)
-        elif isinstance(g, Eventually):
-            v = any(sat(g.arg, m) for m in range(j, n))
-        elif isinstance(g, Always):
-            v = all(sat(g.arg, m) for m in range(j, n))
-        elif isinstance(g, Until):
-            v = any(sat(g.right, m) and all(sat(g.left, p) for p in range(j, m)) for m in range(j, n))
+        elif isinstance(g, (Eventually, Always, Until)):
+            return self._temporal(g, j)
         else:
             raise TypeError(g)
-        memo[key] = v
+        self.memo[key] = v
         return v
 
-    if not 0 <= i < n:
+    def _temporal(self, g: Formula, j: int) -> bool:
+        """F, G and U by their one-step unfolding, filled in from the last position back to j
+        (iteratively: a long trace does not deepen the recursion)::
+
+            F f at m = f at m, or F f at m + 1
+            G f at m = f at m, and G f at m + 1 unless m is the last position
+            f U h at m = h at m, or f at m and f U h at m + 1
+        """
+        memo, sat, ident = self.memo, self.sat, id(g)
+        later: bool | None = None  # the value at m + 1 (None past the end)
+        for m in range(self.n - 1, j - 1, -1):
+            found = memo.get((ident, m))
+            if found is None:
+                if isinstance(g, Eventually):
+                    found = sat(g.arg, m) or later is True
+                elif isinstance(g, Always):
+                    found = sat(g.arg, m) and later is not False
+                else:
+                    found = sat(g.right, m) or (sat(g.left, m) and later is True)
+                memo[(ident, m)] = found
+            later = found
+        return memo[(ident, j)]
+
+
+def holds(f: Formula, trace: Sequence[Observation], i: int = 0) -> bool:
+    """``trace, i |= f``, by the table above (each operator by its one-step unfolding)."""
+    if not 0 <= i < len(trace):
         raise ValueError("position outside the trace")
-    return sat(f, i)
+    return Evaluator(trace).sat(f, i)
 
 
 # -- one position at a time -----------------------------------------------------------
@@ -113,15 +140,28 @@ def _or(a: Formula, b: Formula) -> Formula:
     return _join(a, b, TRUE, Or)
 
 
+def _parts(f: Formula, node) -> list[Formula]:
+    return _parts(f.left, node) + _parts(f.right, node) if isinstance(f, node) else [f]
+
+
 def _join(a: Formula, b: Formula, absorbing: Const, node) -> Formula:
-    """``a`` and/or ``b``, simplified: the absorbing constant wins, the other one drops out."""
-    if a == absorbing or b == absorbing:
-        return absorbing
-    if a == Const(not absorbing.value):
-        return b
-    if b == Const(not absorbing.value) or a == b:
-        return a
-    return node(a, b)
+    """``a`` and/or ``b`` in a normal form: flattened, without duplicates or the neutral
+    constant, sorted; the absorbing constant wins.  Progression then meets each
+    obligation once instead of as ever larger copies of itself."""
+    neutral = Const(not absorbing.value)
+    parts: dict[Formula, None] = {}
+    for p in _parts(a, node) + _parts(b, node):
+        if p == absorbing:
+            return absorbing
+        if p != neutral:
+            parts.setdefault(p, None)
+    if not parts:
+        return neutral
+    ordered = sorted(parts, key=str)
+    out = ordered[-1]
+    for p in reversed(ordered[:-1]):
+        out = node(p, out)
+    return out
 
 
 def progress(f: Formula, o: Observation) -> Formula:
@@ -191,9 +231,14 @@ def explain(f: Formula, trace: Sequence[Observation], i: int = 0) -> list[Reason
     """
     n = len(trace)
     out: list[Reason] = []
+    sat = Evaluator(trace).sat
+    explained: set[tuple[int, int]] = set()  # each (subformula, position) is explained once
 
     def why(g: Formula, j: int) -> None:
-        v = holds(g, trace, j)
+        if (id(g), j) in explained:
+            return
+        explained.add((id(g), j))
+        v = sat(g, j)
         if is_proposition(g):
             out.append(Reason(j, g, v))
         elif isinstance(g, Not):
@@ -202,13 +247,13 @@ def explain(f: Formula, trace: Sequence[Observation], i: int = 0) -> list[Reason
             decisive = (not v) if isinstance(g, And) else v  # one part decides
             parts = [g.left, g.right]
             if decisive:
-                why(next(p for p in parts if holds(p, trace, j) == v), j)
+                why(next(p for p in parts if sat(p, j) == v), j)
             else:
                 for p in parts:
                     why(p, j)
         elif isinstance(g, Implies):
             if v:
-                if not holds(g.left, trace, j):
+                if not sat(g.left, j):
                     why(g.left, j)
                 else:
                     why(g.right, j)
@@ -222,15 +267,15 @@ def explain(f: Formula, trace: Sequence[Observation], i: int = 0) -> list[Reason
                 why(g.arg, j + 1)
         elif isinstance(g, (Eventually, Always)):
             wanted = isinstance(g, Always)  # the value that every position must have
-            hit = next((m for m in range(j, n) if holds(g.arg, trace, m) != wanted), None)
+            hit = next((m for m in range(j, n) if sat(g.arg, m) != wanted), None)
             if hit is not None:
                 why(g.arg, hit)
             else:
                 for m in range(j, n):
                     why(g.arg, m)
         elif isinstance(g, Until):
-            first_right = next((m for m in range(j, n) if holds(g.right, trace, m)), None)
-            first_left_false = next((m for m in range(j, n) if not holds(g.left, trace, m)), None)
+            first_right = next((m for m in range(j, n) if sat(g.right, m)), None)
+            first_left_false = next((m for m in range(j, n) if not sat(g.left, m)), None)
             if v:
                 for m in range(j, first_right):
                     why(g.left, m)

@@ -70,6 +70,7 @@ class Atom(Formula):
 
     name: str
     column: int = field(default=0, compare=False)
+    line: int = field(default=1, compare=False)
 
     def __str__(self) -> str:
         return self.name
@@ -81,6 +82,7 @@ class Did(Formula):
 
     action: str
     column: int = field(default=0, compare=False)
+    line: int = field(default=1, compare=False)
 
     def matches(self, enacted: str | None) -> bool:
         return enacted is not None and (enacted == self.action or enacted.partition("(")[0] == self.action)
@@ -93,6 +95,7 @@ class Did(Formula):
 class Intends(Formula):
     goal: str
     column: int = field(default=0, compare=False)
+    line: int = field(default=1, compare=False)
 
     def __str__(self) -> str:
         return f"intends({self.goal})"
@@ -201,7 +204,7 @@ IMPLIES: "->"
 QUANTITY.2: /(des|eq)\b/
 CMP: "<=" | ">=" | "!=" | "<" | ">" | "="
 NUMBER: /[0-9]+(\.[0-9]+)?(\/[0-9]+)?/
-NAME: /[a-z_][a-zA-Z0-9_\-]*/
+NAME: /[a-z_][a-zA-Z0-9_]*(-[a-zA-Z0-9_]+)*/
 INT: /-?[0-9]+/
 %import common.WS
 %ignore WS
@@ -253,7 +256,7 @@ class _Build(Transformer):
         try:
             value = parse_degree(str(number))
         except ValueError as error:
-            raise _Problem(number.column, str(error)) from None
+            raise _Problem(number.column, str(error), number.line) from None
         return Compare(str(quantity), str(op), value)
 
     def arguments(self, items):
@@ -268,9 +271,9 @@ class _Build(Transformer):
         inner = items[1][1:-1] if len(items) > 1 else None
         if name in ("did", "intends"):
             if inner is None or "," in _top_level(inner):
-                raise _Problem(name.column, f"{name}(...) takes one argument, got {text}")
-            return Did(inner, name.column) if name == "did" else Intends(inner, name.column)
-        return Atom(text, name.column)
+                raise _Problem(name.column, f"{name}(...) takes one argument, got {text}", name.line)
+            return Did(inner, name.column, name.line) if name == "did" else Intends(inner, name.column, name.line)
+        return Atom(text, name.column, name.line)
 
 
 def _top_level(text: str) -> str:
@@ -285,9 +288,27 @@ def _top_level(text: str) -> str:
 
 
 class _Problem(Exception):
-    def __init__(self, column: int, problem: str) -> None:
+    def __init__(self, column: int, problem: str, line: int = 1) -> None:
         super().__init__(problem)
-        self.column, self.problem = column, problem
+        self.column, self.problem, self.line = column, problem, line
+
+
+MAX_DEPTH = 200
+
+
+def position(text: str, line: int, column: int) -> str:
+    """``column C`` for a one-line formula, ``line L, column C`` for one of several lines."""
+    return f"line {line}, column {column}" if "\n" in text.strip("\n") else f"column {column}"
+
+
+def depth(f: Formula) -> int:
+    """The nesting depth of ``f``, without recursion."""
+    deepest, stack = 0, [(f, 1)]
+    while stack:
+        g, d = stack.pop()
+        deepest = max(deepest, d)
+        stack.extend((c, d + 1) for c in g.children())
+    return deepest
 
 
 def parse(text: str, where: tuple[str | None, str] = (None, "--property")) -> Formula:
@@ -295,21 +316,30 @@ def parse(text: str, where: tuple[str | None, str] = (None, "--property")) -> Fo
     file, place = where
     if not text.strip():
         raise InputError(file, place, "empty formula")
+    too_deep = InputError(file, place, f"the formula is nested too deeply (at most {MAX_DEPTH} levels)")
     try:
-        return _Build().transform(_parser.parse(text))
+        formula = _Build().transform(_parser.parse(text))
     except VisitError as error:
         inner = error.orig_exc
         if isinstance(inner, _Problem):
-            raise InputError(file, place, f"column {inner.column}: {inner.problem}") from None
+            raise InputError(file, place, f"{position(text, inner.line, inner.column)}: {inner.problem}") from None
+        if isinstance(inner, RecursionError):
+            raise too_deep from None
         raise
     except UnexpectedInput as error:
         raise InputError(file, place, _syntax_problem(text, error)) from None
+    except RecursionError:
+        raise too_deep from None
+    if depth(formula) > MAX_DEPTH:
+        raise too_deep
+    return formula
 
 
 def _syntax_problem(text: str, error: UnexpectedInput) -> str:
-    column = getattr(error, "column", None)
+    column, line = getattr(error, "column", None), getattr(error, "line", 1)
     if isinstance(error, UnexpectedEOF) or (isinstance(error, UnexpectedToken) and error.token.type == "$END"):
-        column = len(text) + 1
+        lines = text.rstrip().split("\n")
+        line, column = len(lines), len(lines[-1]) + 1
         found = "end of formula"
     elif isinstance(error, UnexpectedCharacters):
         found = repr(text[error.pos_in_stream])
@@ -318,4 +348,4 @@ def _syntax_problem(text: str, error: UnexpectedInput) -> str:
     expected = sorted({_EXPECTED.get(t, t) for t in getattr(error, "expected", None) or getattr(error, "allowed", ())
                        if not t.startswith("__")})
     wanted = f"; expected {', '.join(expected)}" if expected else ""
-    return f"column {column}: unexpected {found}{wanted}"
+    return f"{position(text, line, column)}: unexpected {found}{wanted}"

@@ -75,17 +75,25 @@ def render(scene: Scene, fmt: str) -> bytes:
         for e in scene.edges:
             (x1, y1), (x2, y2) = pos[e.source], pos[e.target]
             colour = {"free": FREE_COLOUR, "overlay": OVERLAY_COLOUR, "robot": ROBOT_COLOUR}[e.kind]
-            if x1 == x2:  # the robot's action within a time step
+            if e.source == e.target:  # a self-loop: an arc over the box
+                start, end = (x1 + BOX_W * 0.65, y1 + heights[e.source] / 2), (x1 + BOX_W * 0.35, y1 + heights[e.source] / 2)
+                style = "arc3,rad=1.2"
+            elif x1 == x2:  # the robot's action within a time step
                 start, end = (x1 + BOX_W, y1), (x2 + BOX_W, y2)
                 style = "arc3,rad=-0.5"
+            elif x2 < x1:  # back in time (a cycle): around, above the boxes
+                start, end = (x1, y1 + heights[e.source] / 2), (x2 + BOX_W, y2 + heights[e.target] / 2)
+                style = "arc3,rad=0.3"
             else:
                 start, end = (x1 + BOX_W, y1), (x2, y2)
                 style = "arc3,rad=0.0"
             ax.add_patch(FancyArrowPatch(start, end, arrowstyle="-|>", mutation_scale=11, connectionstyle=style,
                                          color=colour, linewidth=0.9 if e.kind == "free" else 2.0,
-                                         linestyle="--" if e.kind == "robot" else "-", zorder=1 if e.kind == "free" else 4))
+                                         linestyle="--" if e.kind == "robot" else "-",
+                                         zorder=1 if e.kind == "free" and x2 > x1 else 4))
             if e.label:
-                mx, my = (start[0] + end[0]) / 2 + (0.45 if x1 == x2 else 0), (start[1] + end[1]) / 2
+                mx, my = (start[0] + end[0]) / 2 + (0.45 if x1 == x2 and e.source != e.target else 0), \
+                    (start[1] + end[1]) / 2 + (0.45 if e.source == e.target else 0)
                 ax.text(mx, my, textwrap.fill(e.label, 24), fontsize=7, color=colour, ha="center", va="center", zorder=5,
                         bbox=dict(boxstyle="round,pad=0.15", facecolor="white", edgecolor=colour, linewidth=0.6))
         cmap = LinearSegmentedColormap.from_list("des", [tuple(c / 255 for c in rgb) for rgb in COLOURS])
@@ -98,8 +106,9 @@ def render(scene: Scene, fmt: str) -> bytes:
         bar.set_title("Des", fontsize=9)
         handles = [Line2D([], [], color=FREE_COLOUR, label="free-run")]
         if scene.overlay:
-            handles += [Line2D([], [], color=OVERLAY_COLOUR, linewidth=2, label="run / trace"),
-                        Line2D([], [], color=ROBOT_COLOUR, linewidth=2, linestyle="--", label="robot's action")]
+            handles.append(Line2D([], [], color=OVERLAY_COLOUR, linewidth=2, label="run / trace"))
+        if any(e.kind == "robot" for e in scene.edges):
+            handles.append(Line2D([], [], color=ROBOT_COLOUR, linewidth=2, linestyle="--", label="robot's action"))
         fig.legend(handles=handles, loc="lower right", fontsize=8, frameon=False)
         if scene.overlay:
             fig.text(0.02, 0.005, scene.overlay, fontsize=8, color=OVERLAY_COLOUR)

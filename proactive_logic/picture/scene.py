@@ -148,19 +148,26 @@ def build_scene(system: DynamicSystem, start: StateKey, title: str, overlay: lis
 
 # -- overlays -----------------------------------------------------------------------------
 def run_overlay(loaded, pipeline, run, horizon: int) -> list[OverlayStep]:
-    """An observed run, each step labelled with what the run's mode chooses there."""
+    """An observed run, each step labelled with what the run's mode chooses there; at the
+    run's last state the robot's action, if it acts now, is drawn to its result."""
     from ..report import decision_activity
 
     system = loaded.system
     states = [loaded.state(n) for n in run.states]
     steps = []
     for i, s in enumerate(states):
-        label = ""
+        label, outcome = "", s
+        last = i + 1 == len(states)
         if run.mode is not None:
             decision = pipeline.decide(s, run.mode, horizon)
-            if decision.chosen is not None:
-                label = decision_activity(system, decision, decision.chosen)
-        steps.append(OverlayStep(s, s, states[i + 1] if i + 1 < len(states) else None, label))
+            chosen = decision.chosen
+            if chosen is not None:
+                label = decision_activity(system, decision, chosen)
+                if last and chosen.acts_in == 0:
+                    results = ({decision.proposal.result} if chosen.source == "hirr" and decision.proposal
+                               else system.results(chosen.action, s) or ())
+                    outcome = min(results, key=lambda x: sorted(system.atoms(x)), default=s)
+        steps.append(OverlayStep(s, outcome, None if last else states[i + 1], label))
     return steps
 
 
@@ -205,11 +212,54 @@ def trace_overlay(path: Path | str, system: DynamicSystem) -> tuple[list[Overlay
         if label and step.get("heeded") is False:
             label += " (not heeded)"
         labels.append(label)
+    _check_links(system, steps, states, outcomes, file)
     overlay = [OverlayStep(s, r, states[i + 1] if i + 1 < len(states) else None, labels[i])
                for i, (s, r) in enumerate(zip(states, outcomes))]
     title = (f"counterexample trace, policy {data.get('policy', '?')}, K = {data.get('lookahead', '?')}: "
              f"{data.get('formula', '')}")
     return overlay, title
+
+
+def _check_links(system, steps: list, states: list, outcomes: list, file: str) -> None:
+    """Every step of the trace is one the loop can take: the robot's outcome is the state
+    itself or a result of the action it enacted, the next state a free-run successor."""
+    from ..errors import ModelError
+
+    clock = getattr(getattr(system, "scenario", None), "clock", None)
+    try:
+        for i, (s, r) in enumerate(zip(states, outcomes)):
+            if clock is not None:
+                times = [a for a in system.atoms(s) if a.partition("(")[0] == clock.atom]
+                if len(times) != 1:
+                    raise InputError(file, f"steps[{i}].atoms", f"a state has exactly one {clock.atom}(t) atom, "
+                                                               f"found {len(times)}")
+            if r != s and r not in _results(system, steps[i].get("enacted"), s):
+                raise InputError(file, f"steps[{i}].outcome_atoms",
+                                 f"not a result of the robot's action {steps[i].get('enacted')!r} at this step's state")
+            if i + 1 < len(states) and states[i + 1] not in system.successors(r):
+                raise InputError(file, f"steps[{i + 1}]", f"not a free-run successor of the state step {i} left")
+    except ModelError as error:
+        raise InputError(file, f"steps[{i}].atoms", error.problem) from None
+
+
+def _results(system, action, state) -> frozenset:
+    """What ``action`` (an EqM scheme, a HIRR takeover or ``tell(...)``) can lead to from ``state``."""
+    if not isinstance(action, str):
+        return frozenset()
+    found = frozenset(system.results(action, state) or ()) if action in system.actions else frozenset()
+    scenario = getattr(system, "scenario", None)
+    if scenario is None:
+        return found
+    from ..scenario.atoms import split_atom
+
+    inner = action[5:-1] if action.startswith("tell(") and action.endswith(")") else action
+    try:
+        name, args = split_atom(inner)
+    except ValueError:
+        return found
+    if name not in scenario.pddl.actions:
+        return found
+    return found | {g.apply(state) for g in scenario.pddl.ground(name) if g.args == args and g.applicable(state)}
 
 
 def _match_state(system, atoms: frozenset, file: str, place: str):

@@ -134,10 +134,11 @@ class PddlModel:
         for arg, type_name in zip(args, signature):
             if arg.startswith("?") and variables_ok:
                 continue
-            if arg not in self.objects:
-                return f"unknown object {arg!r} in {atom}"
             if arg not in self.objects_of(type_name):
-                return f"{arg!r} is not of type {type_name} in {atom}"
+                known = ", ".join(self.objects_of(type_name)) or "none"
+                what = "unknown object" if arg not in self.objects else f"{arg!r} is not of type {type_name}:"
+                subject = f"{arg!r} in {atom}" if arg not in self.objects else f"in {atom}"
+                return f"{what} {subject} (the {type_name} objects: {known})"
         return None
 
     def _atom_of(self, fluent_exp, binding: dict) -> str:
