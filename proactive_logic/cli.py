@@ -617,7 +617,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="asp: clingo, incremental (default); explicit: the Python checker")
     p.add_argument("--trace-out", metavar="FILE", help="write the counterexample as JSON (proactive-logic/trace@1)")
     p.add_argument("--facts-out", metavar="FILE",
-                   help="write the loop and the formula as facts for plain clingo (see encodings/README.md)")
+                   help="write the loop and the formula as facts for encodings/asp/loop.lp, "
+                        "to run with clingo alone (see encodings/README.md)")
     p.add_argument("--engine", choices=ENGINES, default="reference",
                    help="which engine computes EqM's choices (default: reference; the replay always uses reference)")
     p.add_argument("--asp-encoding", choices=("explicit", "factored"), default="explicit", help=argparse.SUPPRESS)

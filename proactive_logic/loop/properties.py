@@ -27,6 +27,7 @@ from pathlib import Path
 from ..errors import InputError
 from ..io.files import read_text
 from ..ltlf.syntax import Formula, parse
+from ..scenario.spec import _Reader
 from .closed_loop import POLICIES
 
 FORMAT = "proactive-logic/properties@1"
@@ -61,24 +62,11 @@ def read_properties(path: Path | str) -> tuple[Property, ...]:
     except tomllib.TOMLDecodeError as error:
         raise InputError(file, None, f"not valid TOML: {error}") from None
 
-    def fail(place: str, problem: str) -> InputError:
-        return InputError(file, place, problem)
-
-    def table(value, place: str, allowed: set[str], required: set[str]) -> dict:
-        if not isinstance(value, dict):
-            raise fail(place, "expected a table")
-        for key in value:
-            if key not in allowed:
-                raise fail(f"{place}.{key}" if place else key, f"unknown key (expected one of {', '.join(sorted(allowed))})")
-        for key in sorted(required):
-            if key not in value:
-                raise fail(place or "top level", f"missing key {key!r}")
-        return value
+    r = _Reader(file)
+    fail, table = r.fail, r.table
 
     def whole(value, place: str) -> int:
-        if not isinstance(value, int) or isinstance(value, bool) or value < 0:
-            raise fail(place, f"expected a whole number >= 0, got {value!r}")
-        return value
+        return r.integer(value, place, minimum=0)
 
     top = table(data, "", {"format", "property"}, {"format", "property"})
     if top["format"] != FORMAT:
