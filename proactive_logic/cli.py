@@ -26,6 +26,7 @@ from .recognize import recognize_files
 from .report import decision_table, evaluation_json, evaluation_table, step_json
 from .reproduce import reproduce, reproduction_table
 from .loop.closed_loop import POLICIES
+from .picture.draw import FORMATS as GRAPH_FORMATS
 from .resources import builtin_scenario
 from .scenario.system import ScenarioSystem, explicit_slice
 
@@ -85,9 +86,9 @@ def cmd_opps(args: argparse.Namespace) -> int:
     return ExitCode.OK
 
 
-def _pipeline(loaded: Loaded, args: argparse.Namespace) -> Pipeline:
+def _pipeline(loaded: Loaded, args: argparse.Namespace, engine=None) -> Pipeline:
     assert loaded.scenario is not None and isinstance(loaded.system, ScenarioSystem)
-    return Pipeline(loaded.scenario, loaded.system, _engine(loaded, args), args.planner, args.planner_timeout)
+    return Pipeline(loaded.scenario, loaded.system, engine or _engine(loaded, args), args.planner, args.planner_timeout)
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -183,7 +184,7 @@ def cmd_check(args: argparse.Namespace) -> int:
         raise InputError(None, "--policy", "give the policy whose loop --property is checked on")
     system = loaded.system
     engine = _engine(loaded, args)
-    pipeline = _pipeline(loaded, args) if loaded.scenario is not None else None
+    pipeline = _pipeline(loaded, args, engine) if loaded.scenario is not None else None  # one engine serves both
 
     def loop_for(policy: str, lookahead: int | None, formula):
         K = loaded.horizon if lookahead is None else lookahead
@@ -243,20 +244,19 @@ def cmd_check(args: argparse.Namespace) -> int:
     if not jobs:
         raise InputError(str(file), None, f"no expected outcome for policy {args.policy}")
     rows, records, ok = [], [], True
-    progress = Progress(len(jobs), "check --all").__enter__()
-    for prop, e, loop in jobs:
-        progress.working_on(f"{prop.name} ({e.policy})")
-        here = e.start if e.start is not None else initial
-        verdict = check(loop, loaded.state(here), prop.formula, e.horizon, args.checker, args.solver_timeout)
-        progress.advance()
-        good = verdict.word == e.outcome
-        ok = ok and good
-        records.append({"property": prop.name, "says": prop.says, "expected": e.outcome, "as_expected": good,
-                        "start": here, **verdict_json(system, verdict, loaded.source, here)})
-        rows.append([prop.name, verdict.policy, here, str(verdict.lookahead), str(verdict.horizon),
-                     verdict.word + ("" if good else f" (EXPECTED {e.outcome.upper()})"), str(verdict.traces),
-                     str(verdict.states), f"{verdict.seconds:.2f} s"])
-    progress.__exit__(None, None, None)
+    with Progress(len(jobs), "check --all") as progress:
+        for prop, e, loop in jobs:
+            progress.working_on(f"{prop.name} ({e.policy})")
+            here = e.start if e.start is not None else initial
+            verdict = check(loop, loaded.state(here), prop.formula, e.horizon, args.checker, args.solver_timeout)
+            progress.advance()
+            good = verdict.word == e.outcome
+            ok = ok and good
+            records.append({"property": prop.name, "says": prop.says, "expected": e.outcome, "as_expected": good,
+                            "start": here, **verdict_json(system, verdict, loaded.source, here)})
+            rows.append([prop.name, verdict.policy, here, str(verdict.lookahead), str(verdict.horizon),
+                         verdict.word + ("" if good else f" (EXPECTED {e.outcome.upper()})"), str(verdict.traces),
+                         str(verdict.states), f"{verdict.seconds:.2f} s"])
     if args.json:
         _print_json({"source": loaded.source, "properties": str(file), "checks": records,
                      "all_as_expected": ok})
@@ -268,12 +268,12 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 
 def cmd_graph(args: argparse.Namespace) -> int:
-    from .picture.draw import FORMATS, render
+    from .picture.draw import render
     from .picture.scene import build_scene, run_overlay, trace_overlay
 
     fmt = args.format or Path(args.output).suffix.lstrip(".").lower()
-    if fmt not in FORMATS:
-        raise InputError(args.output, None, f"cannot tell the format from the name; give --format ({', '.join(FORMATS)}) "
+    if fmt not in GRAPH_FORMATS:
+        raise InputError(args.output, None, f"cannot tell the format from the name; give --format ({', '.join(GRAPH_FORMATS)}) "
                                             f"or a name ending in .svg, .png or .dot")
     if args.run and args.trace:
         raise InputError(None, "--trace", "draw either an observed run (--run) or a trace (--trace), not both")
@@ -636,7 +636,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _system_argument(p)
     p.add_argument("-o", "--output", required=True, metavar="FILE", help="FILE.svg, FILE.png or FILE.dot")
-    p.add_argument("--format", choices=("svg", "png", "dot"), help="default: from the file name")
+    p.add_argument("--format", choices=GRAPH_FORMATS, help="default: from the file name")
     p.add_argument("--run", metavar="LABEL", help="draw this observed run over the free-run")
     p.add_argument("--trace", metavar="FILE", help="draw this trace (proactive check --trace-out) over the free-run")
     _start_option(p)

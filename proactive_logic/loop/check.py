@@ -93,7 +93,7 @@ def check_vocabulary(formula: Formula, loop: ClosedLoop, where: tuple[str | None
     families = {a.partition("(")[0] for a in actions}
     for f in formula.subformulas():
         if isinstance(f, Atom):
-            problem = _atom_problem(f.name, system)
+            problem = atom_problem(f.name, system)
             if problem:
                 raise InputError(file, place, f"{at(f)}: unknown atom {f.name!r}: {problem}")
         elif isinstance(f, Did):
@@ -108,7 +108,7 @@ def check_vocabulary(formula: Formula, loop: ClosedLoop, where: tuple[str | None
                 raise InputError(file, place, f"{at(f)}: intends({f.goal}): unknown goal ({expected})")
 
 
-def _atom_problem(atom: str, system) -> str | None:
+def atom_problem(atom: str, system) -> str | None:
     if isinstance(system, ScenarioSystem):
         scenario = system.scenario
         clock = scenario.clock

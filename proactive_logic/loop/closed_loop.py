@@ -120,7 +120,12 @@ class ClosedLoop:
 
         policy, system = self.policy, self.system
         K = policy.lookahead
-        evaluation = self.engine.evaluate(state, K)
+        decision = None
+        if policy.name in ("hirr", "integrated"):
+            assert self.pipeline is not None
+            decision = self.pipeline.decide(state, policy.name, K)
+        # Eq(s, K) is EqM's: the integrated decision has already evaluated it
+        evaluation = decision.eqm if decision is not None and decision.eqm is not None else self.engine.evaluate(state, K)
         intention = None
         chosen: Opportunity | None = None
         words = "no robot" if policy.name == "none" else "nothing inferred"
@@ -130,9 +135,7 @@ class ClosedLoop:
             chosen = evaluation.chosen
             if chosen is not None:
                 words = activity(system, chosen)
-        elif policy.name in ("hirr", "integrated"):
-            assert self.pipeline is not None
-            decision = self.pipeline.decide(state, policy.name, K)
+        elif decision is not None:
             chosen = decision.chosen
             intention = decision.recognition.intention if decision.recognition else None
             if chosen is not None:

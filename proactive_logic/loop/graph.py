@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 from ..errors import InputError
 from ..model import StateKey
@@ -27,7 +28,7 @@ class LoopGraph:
         """A trace whose robot turn at ``position`` left ``outcome`` ends there."""
         return position >= self.horizon or not self.loop.successors(outcome)
 
-    @property
+    @cached_property
     def decision_states(self) -> list:
         return self.loop.order(set().union(*self.positions))
 
