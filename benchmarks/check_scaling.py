@@ -32,7 +32,7 @@ from proactive_logic.loop import asp_check, explicit_check  # noqa: E402
 from proactive_logic.loop.closed_loop import ClosedLoop, Policy  # noqa: E402
 from proactive_logic.loop.graph import explore  # noqa: E402
 from proactive_logic.ltlf.syntax import parse  # noqa: E402
-from proactive_logic.model import ExplicitState, ExplicitSystem  # noqa: E402
+from proactive_logic.model.system import ExplicitState, ExplicitSystem  # noqa: E402
 
 FORMULAS = {
     "G des >= 0": "G des >= 0",                    # holds: every trace must be covered

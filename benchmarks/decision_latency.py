@@ -17,8 +17,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from proactive_logic.loading import load  # noqa: E402
-from proactive_logic.pipeline import Pipeline  # noqa: E402
+from proactive_logic.scenario.loading import load  # noqa: E402
+from proactive_logic.pipeline.decision import Pipeline  # noqa: E402
 
 
 def main() -> None:

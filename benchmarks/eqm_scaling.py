@@ -31,9 +31,10 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
 from naive_eqm import NaiveEqM  # noqa: E402
-from proactive_logic.eqm import ReferenceEngine, choose  # noqa: E402
-from proactive_logic.model import ExplicitState, ExplicitSystem  # noqa: E402
-from proactive_logic.eqm import Opportunity  # noqa: E402
+from proactive_logic.engines.reference import ReferenceEngine
+from proactive_logic.model.opportunity import choose  # noqa: E402
+from proactive_logic.model.system import ExplicitState, ExplicitSystem  # noqa: E402
+from proactive_logic.model.opportunity import Opportunity  # noqa: E402
 
 
 def layered_system(states: int, branching: int, actions: int, layers: int, seed: int = 0) -> ExplicitSystem:
@@ -105,8 +106,8 @@ def _median_time(make, state, horizon, repeat):
 
 
 def solvers_versus_reference(args) -> None:
-    from proactive_logic.asp_engine import AspEngine
-    from proactive_logic.smt_engine import SmtEngine
+    from proactive_logic.engines.asp import AspEngine
+    from proactive_logic.engines.smt import SmtEngine
 
     print()
     print(f"solver engines, fresh engine per run (no cache), medians of {args.repeat}")

@@ -7,15 +7,18 @@ The most used names::
 
 __version__ = "0.1.0"
 
-from .builder import ScenarioBuilder  # noqa: E402
-from .conventions import DEFAULT, Conventions, DeadEnd  # noqa: E402
-from .eqm import Evaluation, Opportunity, ReferenceEngine, choose  # noqa: E402
+from .scenario.builder import ScenarioBuilder  # noqa: E402
+from .model.conventions import DEFAULT, Conventions, DeadEnd  # noqa: E402
+from .model.opportunity import Evaluation, Opportunity, choose
+from .engines.reference import ReferenceEngine  # noqa: E402
 from .errors import ExitCode, InputError, ModelError, ProactiveError  # noqa: E402
 from .io.explicit_json import read_explicit_system, write_explicit_system  # noqa: E402
-from .loading import builtin_scenario, load  # noqa: E402
-from .model import DynamicSystem, ExplicitState, ExplicitSystem, Goal, Literal  # noqa: E402
-from .scenario.spec import Scenario, read_scenario  # noqa: E402
-from .scenario.system import ScenarioSystem, explicit_slice  # noqa: E402
+from .scenario.loading import builtin_scenario, load  # noqa: E402
+from .model.system import DynamicSystem, ExplicitState, ExplicitSystem, Goal, Literal  # noqa: E402
+from .scenario.reading import read_scenario  # noqa: E402
+from .scenario.spec import Scenario  # noqa: E402
+from .scenario.system import ScenarioSystem
+from .model.slice import explicit_slice  # noqa: E402
 
 __all__ = [
     "DEFAULT", "Conventions", "DeadEnd", "Evaluation", "Opportunity", "ReferenceEngine", "choose",

@@ -35,6 +35,20 @@ class ExitCode(IntEnum):
     INTERRUPTED = 130
 
 
+EXIT_MEANINGS = {
+    ExitCode.OK: "success",
+    ExitCode.NEGATIVE: "a check answered no (mismatch, violated property, unexpected outcome)",
+    ExitCode.BAD_INPUT: "bad input (malformed file, unknown name, value out of range, bad arguments)",
+    ExitCode.SOLVER_FAILURE: "a planner or solver failed (crashed, missing, gave no answer)",
+    ExitCode.TIMEOUT: "a planner or solver ran out of time",
+    ExitCode.UNSUPPORTED: "the planner or solver does not support the problem (a PDDL feature)",
+    ExitCode.INTERNAL: "internal error (a bug in proactive-logic)",
+    ExitCode.INTERRUPTED: "interrupted by the user (Ctrl-C)",
+}
+"""What each exit code means: the ``--help`` epilogue is made from this, and a
+test checks it against the table above and the README's."""
+
+
 class ProactiveError(Exception):
     """Root of every error proactive-logic raises on purpose."""
 

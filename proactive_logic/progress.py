@@ -36,6 +36,11 @@ class Progress:
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
 
+    @classmethod
+    def silent(cls) -> "Progress":
+        """A bar that never draws: for callers that show no progress."""
+        return cls(1, "", enabled_here=False)
+
     def __enter__(self) -> "Progress":
         if self.enabled:
             self._thread = threading.Thread(target=self._ticker, daemon=True)

@@ -17,13 +17,13 @@ HIKING = ROOT / "examples" / "hiking"
 
 @pytest.fixture(scope="session")
 def hiking():
-    from proactive_logic.loading import load
+    from proactive_logic.scenario.loading import load
 
     return load(HIKING)
 
 
 @pytest.fixture(scope="session")
 def hiking_pipeline(hiking):
-    from proactive_logic.pipeline import Pipeline
+    from proactive_logic.pipeline.decision import Pipeline
 
     return Pipeline(hiking.scenario, hiking.system)

@@ -5,8 +5,10 @@ from __future__ import annotations
 from hypothesis import strategies as st
 
 from proactive_logic.ltlf.semantics import Observation
-from proactive_logic.ltlf.syntax import (Always, And, Atom, Compare, Const, Did, Eventually, Implies, Intends, Next, Not, Or,
-                                         Until, COMPARISONS, QUANTITIES)
+from proactive_logic.ltlf.syntax import (
+    Always, And, Atom, Compare, Const, Did, Eventually, Implies, Intends, Next, Not, Or, Until, COMPARISONS,
+    QUANTITIES
+)
 from strategies import degrees
 
 

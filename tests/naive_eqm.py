@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 
-from proactive_logic.conventions import DEFAULT, Conventions, DeadEnd
+from proactive_logic.model.conventions import DEFAULT, Conventions, DeadEnd
 
 
 class NaiveEqM:

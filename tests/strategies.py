@@ -6,7 +6,7 @@ from fractions import Fraction
 
 from hypothesis import strategies as st
 
-from proactive_logic.model import ExplicitState, ExplicitSystem
+from proactive_logic.model.system import ExplicitState, ExplicitSystem
 
 AWKWARD = [Fraction(0), Fraction(1), Fraction(1, 3), Fraction(2, 3), Fraction(7, 10), Fraction(1, 7),
            Fraction(3, 7), Fraction(1, 100), Fraction(99, 100), Fraction(1, 2)]

@@ -96,7 +96,7 @@ def scenario_copy(tmp_path, file="scenario.toml", old=None, new=None):
 
 
 SCENARIO_CASES = {
-    "malformed-toml": ("scenario.toml", 'horizon = 2', "horizon = = 2", ["scenario.toml", "malformed TOML", "line"]),
+    "malformed-toml": ("scenario.toml", 'lookahead = 2', "lookahead = = 2", ["scenario.toml", "malformed TOML", "line"]),
     "unknown-predicate": ("scenario.toml", 'if = ["breakfast(user)"]', 'if = ["brekfast(user)"]', ["free_run[0].if[0]", "unknown predicate 'brekfast'"]),
     "unknown-object": ("scenario.toml", '"gathered(compass)", "gathered(water_bottle)", "outside(user)"]', '"gathered(kompass)"]', ["goals.hiking[1]", "unknown object 'kompass'"]),
     "wrong-arity": ("scenario.toml", 'if = ["dishes_dirty"]', 'if = ["dishes_dirty(user)"]', ["free_run[2].if[0]", "takes 0 argument"]),
@@ -104,7 +104,9 @@ SCENARIO_CASES = {
     "des-float": ("scenario.toml", 'des = "0.4"', "des = 0.4", ["desirability.rule[3].des", "floats are not exact"]),
     "unknown-scheme-action": ("scenario.toml", 'action = "warn"', 'action = "shout"', ["schemes.warn.action", "unknown PDDL action 'shout'"]),
     "unknown-state-in-run": ("scenario.toml", 'states = ["s0", "s1.0"', 'states = ["s0", "s1.9"', ["runs[0].states[1]", "unknown state 's1.9'"]),
-    "negative-horizon": ("scenario.toml", "horizon = 2", "horizon = -2", ["horizon", ">= 0"]),
+    "negative-lookahead": ("scenario.toml", "lookahead = 2", "lookahead = -2", ["lookahead", ">= 0"]),
+    "negative-horizon": ("scenario.toml", "lookahead = 2", "horizon = -2", ["horizon", ">= 0"]),  # the old spelling
+    "both-spellings": ("scenario.toml", "lookahead = 2", "lookahead = 2\nhorizon = 2", ["horizon", "not both"]),
     "unknown-key": ("scenario.toml", "[clock]\natom", "[clock]\nclock_speed = 2\natom", ["clock.clock_speed", "unknown key"]),
     "unbound-variable": ("scenario.toml", 'if = ["brought(?o)"]', 'if = ["!brought(?o)"]', ["desirability.rule[0].if[0]", "variable ?o"]),
     "empty-outcomes": ("scenario.toml", 'outcomes = [["!dishes_dirty", "!dishes_half_dirty"],\n            ["!dishes_dirty", "dishes_half_dirty"]]', "outcomes = []", ["schemes.clean.outcomes", "non-empty"]),

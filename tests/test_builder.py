@@ -6,7 +6,7 @@ from fractions import Fraction
 import pytest
 
 from conftest import HIKING
-from proactive_logic.builder import ScenarioBuilder
+from proactive_logic.scenario.builder import ScenarioBuilder
 from proactive_logic.errors import InputError
 
 

@@ -15,14 +15,14 @@ from proactive_logic.cli import main
 from proactive_logic.errors import InputError
 from proactive_logic.ltlf.semantics import holds
 from proactive_logic.ltlf.syntax import parse
-from proactive_logic.loop import asp_check, explicit_check
+from proactive_logic.loop import asp_check
 from proactive_logic.loop.check import check
 from proactive_logic.loop.closed_loop import ClosedLoop, Policy, loop_of
 from proactive_logic.loop.graph import explore
 from proactive_logic.loop.properties import read_properties
 from proactive_logic.loop.replay import ReplayFailure, replay
 from proactive_logic.loop.trace import Trace, TraceStep
-from proactive_logic.model import ExplicitState, ExplicitSystem
+from proactive_logic.model.system import ExplicitState, ExplicitSystem
 from strategies import explicit_systems
 
 
@@ -155,7 +155,7 @@ def test_every_expected_outcome_of_the_hiking_properties(hiking, hiking_loops):
         intention = "intends(" in prop.text
         for e in prop.expectations:
             loop = hiking_loops(e.policy, 2 if e.lookahead is None else e.lookahead, intention)
-            verdict = check(loop, start, prop.formula, e.horizon)
+            verdict = check(loop, start, prop.formula, e.length)
             assert verdict.word == e.outcome, (prop.name, e)
             checked += 1
     assert checked >= 15
@@ -172,7 +172,7 @@ def test_hail_without_warning_the_traces(hiking, hiking_loops):
     assert [label(s.state) for s in steps][:3] == ["s0", "s1.0", "s2.0'"] and label(steps[-1].state) == "s4.0"
     assert [s.turn.enacted for s in steps][:3] == [None, "gather(water_bottle)", "tell(leave_home)"]
     eqm = check(hiking_loops("eqm"), start, f, None)
-    assert eqm.holds and eqm.traces == 24 and eqm.horizon == 4 and not eqm.bounded
+    assert eqm.holds and eqm.traces == 24 and eqm.length == 4 and not eqm.bounded
     # K = 1 and K = 0: EqM still warns one step ahead; with K = 0 it sees the hail only once it is there
     assert check(hiking_loops("eqm", 1), start, f, None).holds
     assert not check(hiking_loops("eqm", 0), start, f, None).holds
@@ -348,7 +348,8 @@ def test_implication_needs_no_spaces():
 
 @pytest.mark.parametrize("argv, message", [
     (["--all", "-K", "2"], "--lookahead: works with one --property"),
-    (["--all", "--horizon", "1"], "--horizon: works with one --property"),
+    (["--all", "--horizon", "1"], "--length: works with one --property"),
+    (["--all", "-H", "1"], "--length: works with one --property"),
     (["--all", "--state", "s1.0"], "--state: works with one --property"),
     (["--all", "--policy", "hirr", "--properties", str(HIKING.parent / "medication" / "properties.toml")],
      "no expected outcome for policy hirr"),

@@ -16,8 +16,8 @@ def run_json(capsys, argv):
 
 def test_opps_json_contract(capsys):
     out = run_json(capsys, ["opps", str(HIKING), "--state", "s2.0", "--json"])
-    assert set(out) == {"state", "horizon", "engine", "eq", "opportunities", "chosen"}
-    assert out["state"] == "s2.0" and out["horizon"] == 2 and out["engine"] == "reference"
+    assert set(out) == {"state", "lookahead", "horizon", "engine", "eq", "opportunities", "chosen"}
+    assert out["state"] == "s2.0" and out["lookahead"] == out["horizon"] == 2 and out["engine"] == "reference"
     assert out["eq"] == "0"
     assert out["chosen"] == {"type": 5, "action": "warn", "k": 2, "degree": "1"}
     for o in out["opportunities"]:

@@ -8,10 +8,10 @@ from fractions import Fraction
 import pytest
 
 from conftest import HIKING, ROOT
-from proactive_logic import cli
-from proactive_logic.asp_engine import AspEngine
+from proactive_logic.cli import commands as cli
+from proactive_logic.engines.asp import AspEngine
 from proactive_logic.cli import main
-from proactive_logic.eqm import Opportunity
+from proactive_logic.model.opportunity import Opportunity
 from proactive_logic.errors import SolverError, SolverTimeout
 from proactive_logic.io.explicit_json import parse_explicit_system
 

@@ -6,9 +6,10 @@ import pytest
 from hypothesis import given, strategies as st
 
 from naive_eqm import NaiveEqM
-from proactive_logic.conventions import DEFAULT, INF_EMPTY_ONE, STUTTERING, Conventions, DeadEnd, pool_indices
-from proactive_logic.eqm import Opportunity, ReferenceEngine, choose
-from proactive_logic.model import ExplicitState, ExplicitSystem
+from proactive_logic.model.conventions import DEFAULT, INF_EMPTY_ONE, STUTTERING, Conventions, DeadEnd, pool_indices
+from proactive_logic.model.opportunity import Opportunity, choose
+from proactive_logic.engines.reference import ReferenceEngine
+from proactive_logic.model.system import ExplicitState, ExplicitSystem
 from strategies import explicit_systems
 
 F = Fraction
@@ -28,11 +29,11 @@ def system(des, free_run=None, actions=None, horizon=2):
 def test_engine_equals_naive_transcription(sys_, conventions):
     engine, naive = ReferenceEngine(sys_, conventions), NaiveEqM(sys_, conventions)
     for s in sys_.states:
-        expected = naive.all_opps(s, sys_.horizon)
-        computed = {(o.kind, o.action, o.k): o.degree for o in engine.pool(s, sys_.horizon)}
+        expected = naive.all_opps(s, sys_.lookahead)
+        computed = {(o.kind, o.action, o.k): o.degree for o in engine.pool(s, sys_.lookahead)}
         assert computed == expected
-        assert engine.eq(s, sys_.horizon) == naive.eq(s, sys_.horizon)
-        for k in range(sys_.horizon + 1):
+        assert engine.eq(s, sys_.lookahead) == naive.eq(s, sys_.lookahead)
+        for k in range(sys_.lookahead + 1):
             assert engine.future(s, k) == naive.F(s, k)
 
 
@@ -40,7 +41,7 @@ def test_engine_equals_naive_transcription(sys_, conventions):
 def test_evaluation_is_consistent(sys_):
     engine = ReferenceEngine(sys_)
     for s in sys_.states:
-        ev = engine.evaluate(s, sys_.horizon)
+        ev = engine.evaluate(s, sys_.lookahead)
         assert all(o.degree > 0 for o in ev.opportunities)
         assert ev.eq == 1 - max((o.degree for o in ev.opportunities), default=F(0))
         assert (ev.eq == 1) == (ev.chosen is None)
@@ -52,7 +53,7 @@ def test_evaluation_is_consistent(sys_):
 
 
 class TestConventions:
-    """Each named convention of proactive_logic.conventions, on a tiny system."""
+    """Each named convention of proactive_logic.model.conventions, on a tiny system."""
 
     def test_f0_is_the_state_itself(self):
         sys_ = system({"a": 1, "b": 0}, {"a": ["b"]})

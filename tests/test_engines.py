@@ -6,11 +6,11 @@ from fractions import Fraction
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from proactive_logic.asp_engine import AspEngine
-from proactive_logic.conventions import DEFAULT, INF_EMPTY_ONE, STUTTERING
-from proactive_logic.eqm import ReferenceEngine
-from proactive_logic.model import ExplicitState, ExplicitSystem
-from proactive_logic.smt_engine import SmtEngine
+from proactive_logic.engines.asp import AspEngine
+from proactive_logic.model.conventions import DEFAULT, INF_EMPTY_ONE, STUTTERING
+from proactive_logic.engines.reference import ReferenceEngine
+from proactive_logic.model.system import ExplicitState, ExplicitSystem
+from proactive_logic.engines.smt import SmtEngine
 from strategies import explicit_systems
 
 F = Fraction
@@ -51,10 +51,10 @@ class EngineContract:
     @pytest.mark.parametrize("name, sys_, state, conventions, expected, eq", KNOWN, ids=[k[0] for k in KNOWN])
     def test_known_answers(self, name, sys_, state, conventions, expected, eq):
         engine = self.make(sys_, conventions)
-        values = {(o.kind, o.action, o.k): o.degree for o in engine.pool(state, sys_.horizon)}
+        values = {(o.kind, o.action, o.k): o.degree for o in engine.pool(state, sys_.lookahead)}
         for key, degree in expected.items():
             assert values[key] == degree, key
-        ev = engine.evaluate(state, sys_.horizon)
+        ev = engine.evaluate(state, sys_.lookahead)
         assert ev.eq == eq
         assert (ev.chosen is None) == (eq == 1)
 
@@ -99,9 +99,9 @@ CONVENTIONS = st.sampled_from([DEFAULT, INF_EMPTY_ONE, STUTTERING])
 @given(explicit_systems(max_states=5), CONVENTIONS)
 def test_asp_equals_reference_on_random_systems(sys_, conventions):
     reference, asp = ReferenceEngine(sys_, conventions), AspEngine(sys_, conventions)
-    asp.prepare(list(sys_.states), sys_.horizon)  # all states in one solve
+    asp.prepare(list(sys_.states), sys_.lookahead)  # all states in one solve
     for s in sys_.states:
-        same_values(reference, asp, s, sys_.horizon)
+        same_values(reference, asp, s, sys_.lookahead)
 
 
 @settings(max_examples=int(__import__("os").environ.get("SMT_EXAMPLES", 300)))
@@ -109,7 +109,7 @@ def test_asp_equals_reference_on_random_systems(sys_, conventions):
 def test_smt_equals_reference_on_random_systems(sys_, conventions):
     reference, smt = ReferenceEngine(sys_, conventions), SmtEngine(sys_, conventions)
     for s in sys_.states:
-        same_values(reference, smt, s, sys_.horizon)
+        same_values(reference, smt, s, sys_.lookahead)
 
 
 @pytest.mark.parametrize("name", ["s0", "s1.0", "s2.0", "s3.0", "s2.0'", "s4.0"])

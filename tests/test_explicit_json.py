@@ -3,7 +3,7 @@ from fractions import Fraction
 
 from hypothesis import given
 
-from proactive_logic.eqm import ReferenceEngine
+from proactive_logic.engines.reference import ReferenceEngine
 from proactive_logic.io.explicit_json import dumps_explicit_system, parse_explicit_system
 from strategies import explicit_systems
 
@@ -16,7 +16,7 @@ ISSUE_EXAMPLE = """{"format": "proactive-logic/explicit-system@1",
 
 def test_reads_the_documented_example():
     sys_ = parse_explicit_system(ISSUE_EXAMPLE)
-    assert sys_.horizon == 2 and sys_.des("s1") == Fraction(3, 5)
+    assert sys_.lookahead == 2 and sys_.des("s1") == Fraction(3, 5)
     assert sys_.successors("s1") == frozenset() and sys_.results("clean", "s0") is None
     engine = ReferenceEngine(sys_)
     assert engine.degree(0, "clean", "s1", 0) == Fraction(2, 5)
@@ -38,7 +38,7 @@ def test_rational_strings_and_empty_atoms():
 @given(explicit_systems())
 def test_round_trip(sys_):
     again = parse_explicit_system(dumps_explicit_system(sys_))
-    assert again.states == sys_.states and again.horizon == sys_.horizon
+    assert again.states == sys_.states and again.lookahead == sys_.lookahead
     assert {s: t for s, t in again.free_run.items()} == {s: t for s, t in sys_.free_run.items() if t}
     assert {a: dict(m) for a, m in again.action_map.items()} == {a: dict(m) for a, m in sys_.action_map.items()}
 

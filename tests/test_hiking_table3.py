@@ -8,7 +8,7 @@ import pytest
 
 from conftest import HIKING
 from proactive_logic.cli import main
-from proactive_logic.eqm import ReferenceEngine
+from proactive_logic.engines.reference import ReferenceEngine
 
 PAPER = tomllib.loads((HIKING / "paper_tables.toml").read_text())
 OBJECTS = PAPER["any"]["gather"]
@@ -33,7 +33,7 @@ def paper_set(row) -> set[tuple[int, str, int, Fraction]]:
 @pytest.mark.parametrize("row", ROWS, ids=[r["state"] for r in ROWS])
 def test_table3_row(hiking, row):
     engine = ReferenceEngine(hiking.system)
-    ev = engine.evaluate(hiking.state(row["state"]), PAPER["table3"]["horizon"])
+    ev = engine.evaluate(hiking.state(row["state"]), PAPER["table3"]["lookahead"])
     computed = {(o.kind, o.action, o.k, o.degree) for o in ev.opportunities}
     assert computed == paper_set(row)
     chosen = row["chosen"]

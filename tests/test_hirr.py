@@ -6,10 +6,10 @@ import pytest
 
 from bfs import bfs_plan_length
 from conftest import ROOT
-from proactive_logic.des_change import DesChange
-from proactive_logic.hirr import recognize
-from proactive_logic.planner import Planner, PlanStatus
-from proactive_logic.recognize import apply_observations, read_goals
+from proactive_logic.model.des_change import DesChange
+from proactive_logic.hirr.recognition import recognize
+from proactive_logic.hirr.planner import Planner, PlanStatus
+from proactive_logic.hirr.files import apply_observations, read_goals
 from proactive_logic.scenario.pddl import PddlModel
 
 F = Fraction

@@ -8,7 +8,7 @@ from hypothesis import given, strategies as st
 from ltlf_strategies import formulas, observations
 from proactive_logic.errors import InputError
 from proactive_logic.ltlf.semantics import Observation, at_end, explain, holds, progress, proposition
-from proactive_logic.ltlf.syntax import Atom, Compare, Did, Intends, Not, Until, parse
+from proactive_logic.ltlf.syntax import Atom, Compare, Did, Intends, parse
 
 ATOMS = ["p", "q", "outside(user)"]
 ACTIONS = ["warn", "gather(dog)"]

@@ -8,11 +8,11 @@ import pytest
 
 from conftest import ROOT
 from proactive_logic.cli import main
-from proactive_logic.loading import load
+from proactive_logic.scenario.loading import load
 from proactive_logic.loop.check import check
 from proactive_logic.loop.closed_loop import Policy, loop_of
 from proactive_logic.loop.properties import read_properties
-from proactive_logic.eqm import ReferenceEngine
+from proactive_logic.engines.reference import ReferenceEngine
 
 MEDICATION = ROOT / "examples" / "medication"
 
@@ -31,7 +31,7 @@ def medication():
     ("lunch-out", None, None, None),                 # she has them with her
 ])
 def test_the_robots_choice_in_each_situation(medication, state, action, kind, degree):
-    evaluation = ReferenceEngine(medication.system).evaluate(medication.state(state), medication.horizon)
+    evaluation = ReferenceEngine(medication.system).evaluate(medication.state(state), medication.lookahead)
     chosen = evaluation.chosen
     if action is None:
         assert chosen is None and evaluation.eq == 1
@@ -50,10 +50,10 @@ def test_every_expected_outcome_of_the_medication_properties(medication):
     properties = read_properties(MEDICATION / "properties.toml")
     for prop in properties:
         for e in prop.expectations:
-            loop = loop_of(medication, Policy(e.policy, medication.horizon if e.lookahead is None else e.lookahead))
+            loop = loop_of(medication, Policy(e.policy, medication.lookahead if e.lookahead is None else e.lookahead))
             start = medication.state(e.start or "breakfast")
             for checker in ("asp", "explicit"):
-                assert check(loop, start, prop.formula, e.horizon, checker).word == e.outcome, (prop.name, e, checker)
+                assert check(loop, start, prop.formula, e.length, checker).word == e.outcome, (prop.name, e, checker)
 
 
 def test_the_observed_days_are_traces_of_the_loop(medication):

@@ -7,9 +7,9 @@ from fractions import Fraction
 import pytest
 
 from proactive_logic.cli import main
-from proactive_logic.conventions import NAMED
-from proactive_logic.proofs.catalogue import CATALOGUE
-from proactive_logic.prover import Refuted, prove, query
+from proactive_logic.model.conventions import NAMED
+from proactive_logic.verify.catalogue import CATALOGUE
+from proactive_logic.verify.prover import Refuted, prove, query
 
 REFUTED = {t.name for t in CATALOGUE if t.expected == "refuted"}
 
@@ -48,7 +48,7 @@ def test_counterexamples_replay_through_proactive_opps(report, capsys):
         assert by_name[name]["counterexample"] is not None
     system = json.loads((out / "desirable-state-in-equilibrium.json").read_text())
     assert Fraction(system["states"]["x0"]["des"]) == 1
-    result = opps(capsys, out / "desirable-state-in-equilibrium.json", "default", system["horizon"])
+    result = opps(capsys, out / "desirable-state-in-equilibrium.json", "default", system["lookahead"])
     assert Fraction(result["eq"]) < 1  # fully desirable, not in equilibrium
 
     result = opps(capsys, out / "opp6-below-opp5-inf-empty-one.json", "inf-empty-one", 1)
@@ -63,7 +63,7 @@ def test_counterexamples_replay_through_proactive_opps(report, capsys):
 def test_a_wrong_expectation_fails_the_command(tmp_path, capsys, monkeypatch):
     import dataclasses
 
-    import proactive_logic.proofs.catalogue as catalogue
+    import proactive_logic.verify.catalogue as catalogue
 
     wrong = [dataclasses.replace(t, expected="proved") if t.name == "desirable-state-in-equilibrium" else t for t in CATALOGUE]
     monkeypatch.setattr(catalogue, "CATALOGUE", wrong)

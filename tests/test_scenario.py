@@ -1,15 +1,14 @@
 """Semantics of scenario files: free-run rules, Des rules, schemes, the export slice."""
 
-import textwrap
 from fractions import Fraction
 
 import pytest
 
 from conftest import HIKING
-from proactive_logic.eqm import ReferenceEngine
+from proactive_logic.engines.reference import ReferenceEngine
 from proactive_logic.io.explicit_json import dumps_explicit_system, parse_explicit_system
-from proactive_logic.loading import load
-from proactive_logic.scenario.system import explicit_slice
+from proactive_logic.scenario.loading import load
+from proactive_logic.model.slice import explicit_slice
 
 DOMAIN = """(define (domain toy)
   (:requirements :strips :typing :negative-preconditions)
@@ -131,14 +130,14 @@ def test_export_slice_gives_the_same_opportunities(hiking, horizon):
 
 
 def test_builtin_scenario_is_the_example():
-    from proactive_logic.loading import builtin_scenario
+    from proactive_logic.scenario.loading import builtin_scenario
 
     assert (builtin_scenario() / "scenario.toml").read_text() == (HIKING / "scenario.toml").read_text()
 
 
 def test_planner_lengths_equal_bfs_on_the_toy_scenario(tmp_path):
     from bfs import bfs_plan_length
-    from proactive_logic.planner import Planner
+    from proactive_logic.hirr.planner import Planner
 
     loaded = toy(tmp_path, more_states='dark = { atoms = [] }')
     sc = loaded.scenario

@@ -1,8 +1,8 @@
 """The discussion section's two variants of the hiking scenario."""
 
 from conftest import ROOT
-from proactive_logic.loading import load
-from proactive_logic.pipeline import Pipeline
+from proactive_logic.scenario.loading import load
+from proactive_logic.pipeline.decision import Pipeline
 
 
 def pipeline(name):

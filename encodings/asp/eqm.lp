@@ -19,7 +19,7 @@
 %%%                         (I = 0, K = 0) and (I = 1..6, K = 1..horizon), every current S
 %%%   eq(S,E)               Eq(S, horizon) = E/den
 %%%   argmax(S,I,A,K)       the opportunities of maximal degree > 0 (Algorithm 2's argmax)
-%%% Conventions: proactive_logic/conventions.py (these constants are its parameters).
+%%% Conventions: proactive_logic/model/conventions.py (these constants are its parameters).
 
 #const horizon = 0.
 #const den = 1.

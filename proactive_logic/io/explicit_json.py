@@ -5,14 +5,15 @@
                   "s1": {"atoms": ["dishes_dirty"], "des": "0.6"}},
      "free_run": {"s0": ["s1"]},
      "actions":  {"clean": {"s1": ["s0"]}},
-     "horizon":  2}
+     "lookahead": 2}
 
 ``des`` is a decimal or ``p/q`` string, or a JSON number read exactly from its
 text; a state missing from ``free_run`` has no successor; an action is
 applicable exactly in the states its map lists; ``atoms`` may be empty, and
 states are identified by their names (two may carry the same atoms); atoms
 and action names are written ``name`` or ``name(arg1,arg2)`` without spaces;
-``horizon`` (K) is optional and defaults to 0.
+``lookahead`` (K) is optional and defaults to 0; files written before it was
+renamed say ``horizon``, which is read the same (both at once is an error).
 """
 
 from __future__ import annotations
@@ -23,12 +24,12 @@ from typing import Any
 
 from ..errors import InputError, ModelError
 from ..exact import format_degree, parse_degree
-from ..model import ExplicitState, ExplicitSystem
-from ..scenario.atoms import split_atom
-from .files import read_text, write_atomically
+from ..model.system import ExplicitState, ExplicitSystem
+from ..model.atoms import split_atom
+from .files import as_written, old_spelling, read_text, write_atomically
 
 FORMAT = "proactive-logic/explicit-system@1"
-_KEYS = {"format", "states", "free_run", "actions", "horizon"}
+_KEYS = {"format", "states", "free_run", "actions", "lookahead", "horizon"}
 
 
 class _Number(str):
@@ -128,14 +129,16 @@ def parse_explicit_system(text: str, file: str = "<json>") -> ExplicitSystem:
             source: frozenset(_names(targets, file, f"actions.{action}.{source}"))
             for source, targets in _object(mapping, file, f"actions.{action}").items()
         }
-    horizon_raw = data.get("horizon", _Number("0"))
-    if not isinstance(horizon_raw, _Number) or not horizon_raw.lstrip("-").isdigit():
-        raise InputError(file, "horizon", f"expected a whole number, got {_kind(horizon_raw)}")
-    horizon = int(horizon_raw)
-    if horizon < 0:
-        raise InputError(file, "horizon", f"must be >= 0, got {horizon}")
+    key = as_written(data, "lookahead")
+    data = old_spelling(data, "lookahead", "", lambda place, problem: InputError(file, place, problem))
+    lookahead_raw = data.get("lookahead", _Number("0"))
+    if not isinstance(lookahead_raw, _Number) or not lookahead_raw.lstrip("-").isdigit():
+        raise InputError(file, key, f"expected a whole number, got {_kind(lookahead_raw)}")
+    lookahead = int(lookahead_raw)
+    if lookahead < 0:
+        raise InputError(file, key, f"must be >= 0, got {lookahead}")
     try:
-        return ExplicitSystem(states, free_run, actions, horizon)
+        return ExplicitSystem(states, free_run, actions, lookahead)
     except ModelError as error:
         raise InputError.from_model(file, error) from None
 
@@ -169,7 +172,7 @@ def explicit_system_to_dict(system: ExplicitSystem) -> dict:
         },
         "free_run": {s: sorted(t) for s, t in system.free_run.items() if t},
         "actions": {a: {s: sorted(t) for s, t in m.items()} for a, m in system.action_map.items()},
-        "horizon": system.horizon,
+        "lookahead": system.lookahead,
     }
 
 

@@ -9,6 +9,28 @@ from pathlib import Path
 from ..errors import InputError
 
 
+OLD_SPELLINGS = {"lookahead": "horizon", "length": "horizon"}
+"""Keys renamed in input files, new -> old: K is the *look-ahead* everywhere,
+H (a trace's length) is the *length*; files written before say ``horizon``."""
+
+
+def as_written(data: dict, new: str) -> str:
+    """The spelling of key ``new`` that ``data`` uses, for messages about its value."""
+    old = OLD_SPELLINGS[new]
+    return old if old in data and new not in data else new
+
+
+def old_spelling(data: dict, new: str, place: str, fail) -> dict:
+    """``data`` with the old spelling of key ``new`` read as ``new``; both at
+    once is an error, raised as ``fail(place, problem)``."""
+    old = OLD_SPELLINGS[new]
+    if old not in data:
+        return data
+    if new in data:
+        raise fail(f"{place}.{old}" if place else old, f"give {new} or its old spelling {old}, not both")
+    return {(new if key == old else key): value for key, value in data.items()}
+
+
 def read_text(path: Path | str) -> str:
     path = Path(path)
     try:

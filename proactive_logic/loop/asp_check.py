@@ -15,13 +15,14 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 
-from .. import clingo_run
-from ..clingo_run import Deadline
+from ..engines import clingo_run
+from ..deadline import Deadline
 from ..errors import SolverError
 from ..exact import scale
-from ..ltlf.syntax import (Always, And, Atom, Compare, Const, Did, Eventually, Formula, Implies, Intends, Next, Not, Or,
-                           Until)
-from ..resources import encoding
+from ..ltlf.syntax import (
+    Always, And, Atom, Compare, Const, Did, Eventually, Formula, Implies, Intends, Next, Not, Or, Until
+)
+from ..io.resources import encoding
 from .graph import LoopGraph
 from .trace import Trace, TraceStep
 
@@ -81,7 +82,6 @@ def loop_facts(graph: LoopGraph, formula: Formula) -> tuple[str, list, int]:
         return found
 
     atoms = {f.name for f in formula.subformulas() if isinstance(f, Atom)}
-    dids = [f for f in formula.subformulas() if isinstance(f, Did)]
     enacted: set[str] = set()
     lines = [f"init({n(graph.start)})."]
     for s in graph.decision_states:
@@ -112,11 +112,11 @@ def loop_facts(graph: LoopGraph, formula: Formula) -> tuple[str, list, int]:
 def find_violation(graph: LoopGraph, formula: Formula, timeout: float | None = None, progress=None) -> Trace | None:
     """A shortest maximal trace on which ``formula`` fails, or ``None`` when it holds on all."""
     facts, states, _ = loop_facts(graph, formula)
-    found = solve_incrementally(facts, graph.horizon, timeout, progress, last=len(graph.positions) - 1)
+    found = solve_incrementally(facts, graph.length, timeout, progress, last=len(graph.positions) - 1)
     return None if found is None else _trace(found[1], states, found[0])
 
 
-def solve_incrementally(facts: str, horizon: int, timeout: float | None = None,
+def solve_incrementally(facts: str, length: int, timeout: float | None = None,
                         progress=None, last: int | None = None) -> tuple[int, list] | None:
     """``loop.lp`` on ``facts``: base and check(0), then step(t) and check(t) for
     t = 1..H, solving with query(t) true each time.  The first answer set, with
@@ -125,13 +125,13 @@ def solve_incrementally(facts: str, horizon: int, timeout: float | None = None,
     import clingo
 
     deadline = Deadline(timeout, ENGINE)
-    ctl, messages = clingo_run.control(["-c", f"h={horizon}"], ENGINE)
+    ctl, messages = clingo_run.control(["-c", f"h={length}"], ENGINE)
     try:
         ctl.load(str(encoding("asp/loop.lp")))
         ctl.add("base", [], facts)
     except RuntimeError as error:
         raise clingo_run.grounding_failed(ENGINE, messages, error) from None
-    for t in range(min(horizon, horizon if last is None else last) + 1):
+    for t in range(min(length, length if last is None else last) + 1):
         parts = [("base", [])] if t == 0 else [("step", [clingo.Number(t)])]
         try:
             ctl.ground(parts + [("check", [clingo.Number(t)])])

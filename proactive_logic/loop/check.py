@@ -12,15 +12,18 @@ import time
 from dataclasses import dataclass
 
 from ..errors import InputError
+from ..progress import Progress
+from ..vocabulary import Checker, words
 from ..ltlf.syntax import Atom, Did, Formula, Intends, position
-from ..model import ExplicitSystem, StateKey
+from ..model.atoms import family
+from ..model.system import ExplicitSystem, StateKey
 from ..scenario.system import ScenarioSystem
 from . import asp_check, explicit_check
 from .closed_loop import ClosedLoop
 from .graph import LoopGraph, explore
 from .replay import Counterexample, replay
 
-CHECKERS = ("asp", "explicit")
+CHECKERS = tuple(Checker)
 
 
 @dataclass(frozen=True)
@@ -28,8 +31,8 @@ class Verdict:
     formula: Formula
     policy: str
     lookahead: int
-    horizon: int
-    bounded: bool              # the horizon was given (else: traces run to the end of the free-run)
+    length: int
+    bounded: bool              # the length was given (else: traces run to the end of the free-run)
     checker: str
     holds: bool
     decision_states: int       # distinct states where the policy decides, over all traces
@@ -44,30 +47,27 @@ class Verdict:
 
 
 def find_violation(graph: LoopGraph, formula: Formula, checker: str, timeout: float | None = None, progress=None):
-    if checker == "asp":
+    if checker == Checker.ASP:
         return asp_check.find_violation(graph, formula, timeout, progress)
-    if checker == "explicit":
+    if checker == Checker.EXPLICIT:
         return explicit_check.find_violation(graph, formula, timeout)
-    raise InputError(None, "--checker", f"unknown checker {checker!r} (expected one of {', '.join(CHECKERS)})")
+    raise InputError(None, "checker", f"unknown checker {checker!r} (expected one of {words(Checker)})")
 
 
-def check(loop: ClosedLoop, start: StateKey, formula: Formula, horizon: int | None, checker: str = "asp",
-          timeout: float | None = None, show_progress: bool = False) -> Verdict:
-    """The verdict; with ``show_progress`` a bar (on a terminal, after two seconds) naming
-    the phase -- exploring the loop, searching, replaying -- and counting the trace
-    lengths clingo has cleared."""
-    from ..progress import Progress
-
+def check(loop: ClosedLoop, start: StateKey, formula: Formula, length: int | None, checker: str = Checker.ASP,
+          timeout: float | None = None, progress: Progress | None = None) -> Verdict:
+    """The verdict; a ``progress`` bar is told the phase -- exploring the loop,
+    searching, replaying -- and counts the trace lengths clingo has cleared."""
     began = time.perf_counter()
-    with Progress(1, "check", enabled_here=show_progress) as progress:
-        progress.working_on("exploring the loop (the policy decides at every state)")
-        graph = explore(loop, start, horizon)
-        progress.total = len(graph.positions)
-        progress.working_on(f"searching ({checker})")
-        trace = find_violation(graph, formula, checker, timeout, progress)
-        progress.working_on("replaying the counterexample")
-        counterexample = None if trace is None else replay(loop, start, graph.horizon, trace, formula, checker)
-    return Verdict(formula, loop.policy.name, loop.policy.lookahead, graph.horizon, graph.bounded, checker,
+    progress = progress if progress is not None else Progress.silent()
+    progress.working_on("exploring the loop (the policy decides at every state)")
+    graph = explore(loop, start, length)
+    progress.total = len(graph.positions)
+    progress.working_on(f"searching ({checker})")
+    trace = find_violation(graph, formula, checker, timeout, progress)
+    progress.working_on("replaying the counterexample")
+    counterexample = None if trace is None else replay(loop, start, graph.length, trace, formula, checker)
+    return Verdict(formula, loop.policy.name, loop.policy.lookahead, graph.length, graph.bounded, checker,
                    trace is None, len(graph.decision_states), graph.states_covered(), graph.traces(), counterexample,
                    time.perf_counter() - began)
 
@@ -90,7 +90,7 @@ def check_vocabulary(formula: Formula, loop: ClosedLoop, where: tuple[str | None
             actions.update(g.name for g in pddl.ground(name))
         for name in scenario.human_actions:
             actions.update(f"tell({g.name})" for g in pddl.ground(name))
-    families = {a.partition("(")[0] for a in actions}
+    families = {family(a) for a in actions}
     for f in formula.subformulas():
         if isinstance(f, Atom):
             problem = atom_problem(f.name, system)

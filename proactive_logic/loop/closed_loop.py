@@ -25,8 +25,8 @@ A trace
     ``s_0, r_0, s_1, r_1, ..., s_n`` with ``s_0`` the start, ``r_i`` an
     outcome of the robot's turn at ``s_i`` and ``s_{i+1}`` a free-run successor
     of ``r_i``.  It ends at ``s_n`` when ``r_n`` has no free-run successor (the
-    free-run ends) or when ``n = H``, the horizon.  Every trace the checkers
-    look at is maximal in this sense; with no horizon the loop from the start
+    free-run ends) or when ``n = H``, the length.  Every trace the checkers
+    look at is maximal in this sense; with no length the loop from the start
     must be acyclic and traces run to the end.
 What a formula observes at position i (:class:`~proactive_logic.ltlf.semantics.Observation`)
     the atoms of ``s_i``, ``Des(s_i)``, ``Eq(s_i, K)`` (EqM's equilibrium,
@@ -41,27 +41,38 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Iterable
 
-from ..conventions import DEFAULT, Conventions
-from ..eqm import Opportunity, ReferenceEngine
+from ..model.conventions import DEFAULT, Conventions
+from ..model.opportunity import Opportunity
+from ..engines.reference import ReferenceEngine
 from ..errors import InputError, ModelError
 from ..ltlf.semantics import Observation
-from ..model import DynamicSystem, StateKey
-from ..pipeline import Pipeline
-from ..scenario.system import ScenarioSystem
+from ..model.system import DynamicSystem, StateKey
+from ..model.atoms import names_action
+from ..vocabulary import PolicyName, Source, words
+from ..pipeline.activity import activity, decision_activity
+from ..pipeline.decision import Pipeline
 
-POLICIES = ("none", "hirr", "eqm", "integrated")
+POLICIES = tuple(PolicyName)
 
 
 @dataclass(frozen=True)
 class Policy:
-    name: str
+    """A policy of the loop and its look-ahead K."""
+
+    name: PolicyName
     lookahead: int
 
     def __post_init__(self) -> None:
-        if self.name not in POLICIES:
-            raise ModelError("--policy", f"unknown policy {self.name!r} (expected one of {', '.join(POLICIES)})")
+        try:
+            object.__setattr__(self, "name", PolicyName(self.name))
+        except ValueError:
+            raise ModelError("policy", f"unknown policy {self.name!r} (expected one of {words(PolicyName)})") from None
         if self.lookahead < 0:
-            raise ModelError("--lookahead", f"must be >= 0, got {self.lookahead}")
+            raise ModelError("lookahead", f"must be >= 0, got {self.lookahead}")
+
+    @property
+    def uses_hirr(self) -> bool:
+        return self.name in (PolicyName.HIRR, PolicyName.INTEGRATED)
 
 
 @dataclass(frozen=True)
@@ -96,8 +107,8 @@ class ClosedLoop:
         self.pipeline = pipeline
         self.ignorable = frozenset(ignorable)
         self.observe_intention = observe_intention and pipeline is not None
-        if policy.name in ("hirr", "integrated") and pipeline is None:
-            raise ModelError("--policy", f"policy {policy.name} needs a scenario with goals and a PDDL domain")
+        if policy.uses_hirr and pipeline is None:
+            raise ModelError("policy", f"policy {policy.name} needs a scenario with goals and a PDDL domain")
         self._turns: dict[StateKey, Turn] = {}
         self._observations: dict[StateKey, Observation] = {}
 
@@ -116,14 +127,12 @@ class ClosedLoop:
         return found
 
     def _decide(self, state: StateKey) -> Turn:
-        from ..report import activity, decision_activity
-
         policy, system = self.policy, self.system
         K = policy.lookahead
         decision = None
-        if policy.name in ("hirr", "integrated"):
+        if policy.uses_hirr:
             assert self.pipeline is not None
-            decision = self.pipeline.decide(state, policy.name, K)
+            decision = self.pipeline.decide(state, policy.name.mode, K)
         # Eq(s, K) is EqM's: the integrated decision has already evaluated it
         evaluation = decision.eqm if decision is not None and decision.eqm is not None else self.engine.evaluate(state, K)
         intention = None
@@ -140,7 +149,7 @@ class ClosedLoop:
             intention = decision.recognition.intention if decision.recognition else None
             if chosen is not None:
                 words = decision_activity(system, decision, chosen)
-                if chosen.source == "hirr":
+                if chosen.source == Source.HIRR:
                     assert decision.proposal is not None
                     communication = decision.proposal.communication
                     hirr_result = decision.proposal.result
@@ -158,13 +167,8 @@ class ClosedLoop:
             if found is None:  # an inapplicable action has benefit 0 and is never chosen
                 raise ModelError("closed loop", f"{chosen.action} was chosen at {system.label(state)} but is not applicable")
             results = found
-            ignorable = self._scheme(chosen.action) in self.ignorable
+            ignorable = any(names_action(listed, chosen.action) for listed in self.ignorable)
         return Turn(state, chosen, chosen.action, results, ignorable, evaluation.eq, intention, words)
-
-    def _scheme(self, action: str) -> str:
-        if isinstance(self.system, ScenarioSystem):
-            return self.system.scheme_of(action).scheme
-        return action if action in self.ignorable else action.partition("(")[0]
 
     # -- the world's turn and what a formula sees ----------------------------------------------
     def successors(self, state: StateKey) -> frozenset:
@@ -189,8 +193,8 @@ def loop_of(loaded, policy: Policy, engine=None, pipeline: Pipeline | None = Non
             conventions: Conventions = DEFAULT) -> ClosedLoop:
     """The closed loop of a loaded system or scenario; ``engine`` and ``pipeline`` may be
     shared by the loops of several policies (their caches then serve all)."""
-    if loaded.scenario is None and policy.name in ("hirr", "integrated"):
-        raise InputError(loaded.source, "--policy", f"policy {policy.name} needs a scenario directory (goals, PDDL)")
+    if loaded.scenario is None and policy.uses_hirr:
+        raise InputError(loaded.source, "policy", f"policy {policy.name} needs a scenario directory (goals, PDDL)")
     if loaded.scenario is not None and pipeline is None:
         pipeline = Pipeline(loaded.scenario, loaded.system, engine)
     ignorable = loaded.scenario.ignorable if loaded.scenario is not None else ()

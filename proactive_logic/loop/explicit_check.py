@@ -9,7 +9,7 @@ violation was found is remembered, so each is explored once.
 
 from __future__ import annotations
 
-from ..clingo_run import Deadline
+from ..deadline import Deadline
 from ..ltlf.semantics import TRUE, at_end, progress
 from ..ltlf.syntax import Formula
 from .graph import LoopGraph

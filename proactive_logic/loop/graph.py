@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from functools import cached_property
 
 from ..errors import InputError
-from ..model import StateKey
+from ..model.system import StateKey
 from .closed_loop import ClosedLoop
 
 
@@ -14,19 +14,19 @@ from .closed_loop import ClosedLoop
 class LoopGraph:
     """Every decision state at positions 0..H, with the trace counts.
 
-    ``horizon`` is H: given by the user (``bounded``), or, with no horizon,
+    ``length`` is H: given by the user (``bounded``), or, with no length,
     the length of the longest trace (the loop must then be acyclic).
     """
 
     loop: ClosedLoop
     start: StateKey
-    horizon: int
+    length: int
     bounded: bool
     positions: tuple[frozenset, ...]  # positions[i]: the decision states a trace can be in at position i
 
     def ends(self, outcome: StateKey, position: int) -> bool:
         """A trace whose robot turn at ``position`` left ``outcome`` ends there."""
-        return position >= self.horizon or not self.loop.successors(outcome)
+        return position >= self.length or not self.loop.successors(outcome)
 
     @cached_property
     def decision_states(self) -> list:
@@ -55,15 +55,15 @@ class LoopGraph:
         return counts[self.start]
 
 
-def explore(loop: ClosedLoop, start: StateKey, horizon: int | None) -> LoopGraph:
-    """The loop from ``start``, H steps deep (to the end of the free-run when ``horizon`` is None)."""
-    if horizon is None:
-        horizon = _longest_trace(loop, start)
+def explore(loop: ClosedLoop, start: StateKey, length: int | None) -> LoopGraph:
+    """The loop from ``start``, H steps deep (to the end of the free-run when ``length`` is None)."""
+    if length is None:
+        length = _longest_trace(loop, start)
         bounded = False
     else:
         bounded = True
     positions = [frozenset((start,))]
-    for i in range(horizon):
+    for i in range(length):
         nxt = set()
         for s in positions[-1]:
             for r in loop.turn(s).outcomes:
@@ -73,11 +73,11 @@ def explore(loop: ClosedLoop, start: StateKey, horizon: int | None) -> LoopGraph
         positions.append(frozenset(nxt))
     for s in positions[-1]:
         loop.turn(s)
-    return LoopGraph(loop, start, horizon, bounded, tuple(positions))
+    return LoopGraph(loop, start, length, bounded, tuple(positions))
 
 
 def _longest_trace(loop: ClosedLoop, start: StateKey) -> int:
-    """Steps on the longest trace from ``start``; a cycle is bad input (give a horizon)."""
+    """Steps on the longest trace from ``start``; a cycle is bad input (give a length)."""
     label = loop.system.label
     depth: dict[StateKey, int] = {}
     on_path: dict[StateKey, int] = {}
@@ -91,8 +91,8 @@ def _longest_trace(loop: ClosedLoop, start: StateKey) -> int:
             t = todo.pop()
             if t in on_path:
                 cycle = " -> ".join(label(x) for x in path[on_path[t]:] + [t])
-                raise InputError(None, "--horizon", f"the closed loop from {label(start)} has a cycle ({cycle}); "
-                                                    "give a horizon H")
+                raise InputError(None, "--length", f"the closed loop from {label(start)} has a cycle ({cycle}); "
+                                                    "give a length H")
             if t not in depth:
                 on_path[t] = len(path)
                 path.append(t)

@@ -10,8 +10,8 @@
     formula = "!(!did(warn) U (outside(user) & current_weather(hail)))"
 
     [[property.expect]]                         # one or more; each may set
-    lookahead = 2                               #   K (default: the scenario's horizon)
-    horizon = 4                                 #   H (default: to the end of the free-run)
+    lookahead = 2                               #   K (default: the scenario's look-ahead)
+    length = 4                                  #   H (old spelling: horizon) (default: to the end of the free-run)
     start = "s0"                                #   the start state (default: the initial state)
     none = "violated"                           # and the outcome per policy:
     eqm = "holds"                               #   none, hirr, eqm, integrated -> holds | violated
@@ -25,9 +25,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InputError
-from ..io.files import read_text
+from ..io.files import as_written, old_spelling, read_text
 from ..ltlf.syntax import Formula, parse
-from ..scenario.spec import _Reader
+from ..scenario.reader import Reader
 from .closed_loop import POLICIES
 
 FORMAT = "proactive-logic/properties@1"
@@ -40,7 +40,7 @@ _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]*$")
 class Expectation:
     policy: str
     lookahead: int | None
-    horizon: int | None
+    length: int | None
     outcome: str  # "holds" | "violated"
     start: str | None = None
 
@@ -62,7 +62,7 @@ def read_properties(path: Path | str) -> tuple[Property, ...]:
     except tomllib.TOMLDecodeError as error:
         raise InputError(file, None, f"not valid TOML: {error}") from None
 
-    r = _Reader(file)
+    r = Reader(file)
     fail, table = r.fail, r.table
 
     def whole(value, place: str) -> int:
@@ -97,12 +97,15 @@ def read_properties(path: Path | str) -> tuple[Property, ...]:
         expectations = []
         for j, e in enumerate(raw_expect):
             eplace = f"{place}.expect[{j}]"
-            e = table(e, eplace, {"lookahead", "horizon", "start", *POLICIES}, set())
+            length_key = as_written(e, "length") if isinstance(e, dict) else "length"
+            if isinstance(e, dict):
+                e = old_spelling(e, "length", eplace, fail)
+            e = table(e, eplace, {"lookahead", "length", "start", *POLICIES}, set())
             start = e.get("start")
             if start is not None and not isinstance(start, str):
                 raise fail(f"{eplace}.start", "expected a state name")
             K = whole(e["lookahead"], f"{eplace}.lookahead") if "lookahead" in e else None
-            H = whole(e["horizon"], f"{eplace}.horizon") if "horizon" in e else None
+            H = whole(e["length"], f"{eplace}.{length_key}") if "length" in e else None
             policies = [k for k in e if k in POLICIES]
             if not policies:
                 raise fail(eplace, f"expected an outcome for at least one policy ({', '.join(POLICIES)})")

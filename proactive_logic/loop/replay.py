@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from ..errors import ExitCode, ProactiveError
 from ..ltlf.semantics import Observation, Reason, explain, holds
 from ..ltlf.syntax import Formula
-from ..model import StateKey
+from ..model.system import StateKey
 from .closed_loop import ClosedLoop, Turn
 from .trace import Trace
 
@@ -52,11 +52,11 @@ class Counterexample:
     formula: Formula
     steps: tuple[ReplayedStep, ...]
     reasons: tuple[Reason, ...]
-    ends_by: str  # "horizon" or "end of the free-run"
+    ends_by: str  # "horizon" (the trace reached its length H) or "end of the free-run"
     intentions: bool  # whether Algorithm 1 ran at every step (else ``intends`` is not observed)
 
 
-def replay(loop: ClosedLoop, start: StateKey, horizon: int, trace: Trace, formula: Formula,
+def replay(loop: ClosedLoop, start: StateKey, length: int, trace: Trace, formula: Formula,
            checker: str) -> Counterexample:
     """Replay ``trace`` through ``loop.fresh()``; see the module text."""
     ref = loop.fresh()
@@ -64,8 +64,8 @@ def replay(loop: ClosedLoop, start: StateKey, horizon: int, trace: Trace, formul
     label = system.label
     if not trace.steps or trace.steps[0].state != start:
         raise ReplayFailure(checker, f"the trace does not start in {label(start)}")
-    if len(trace.steps) > horizon + 1:
-        raise ReplayFailure(checker, f"{len(trace.steps)} positions exceed the horizon {horizon}")
+    if len(trace.steps) > length + 1:
+        raise ReplayFailure(checker, f"{len(trace.steps)} positions exceed the length {length}")
     steps = []
     previous = None
     for i, step in enumerate(trace.steps):
@@ -78,8 +78,8 @@ def replay(loop: ClosedLoop, start: StateKey, horizon: int, trace: Trace, formul
             if trace.steps[i + 1].state not in successors:
                 raise ReplayFailure(checker, f"step {i + 1}: {label(trace.steps[i + 1].state)} is not a free-run successor "
                                              f"of {label(step.outcome)}")
-        elif i < horizon and successors:
-            raise ReplayFailure(checker, f"the trace stops at step {i}, before the horizon {horizon}, "
+        elif i < length and successors:
+            raise ReplayFailure(checker, f"the trace stops at step {i}, before the length {length}, "
                                          f"where the free-run goes on")
         atoms = frozenset(system.atoms(step.state))
         after = frozenset(system.atoms(step.outcome))

@@ -4,7 +4,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..model import StateKey
+from ..model.system import StateKey
+
+TRACE_FORMAT = "proactive-logic/trace@1"
+"""The ``format`` of a trace file (``check --trace-out``, ``graph --trace``)."""
 
 
 @dataclass(frozen=True)

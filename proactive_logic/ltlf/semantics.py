@@ -24,7 +24,9 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Sequence
 
-from .syntax import Always, And, Atom, Compare, Const, Did, Eventually, Formula, Implies, Intends, Next, Not, Or, Until
+from .syntax import (
+    Always, And, Atom, Compare, Const, Did, Eventually, Formula, Implies, Intends, Next, Not, Or, Until
+)
 
 TRUE, FALSE = Const(True), Const(False)
 

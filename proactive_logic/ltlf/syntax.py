@@ -30,6 +30,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 
 from ..errors import InputError
 from ..exact import format_degree, parse_degree
+from ..model.atoms import names_action
 
 COMPARISONS = ("<", "<=", ">", ">=", "=", "!=")
 QUANTITIES = ("des", "eq")
@@ -85,7 +86,7 @@ class Did(Formula):
     line: int = field(default=1, compare=False)
 
     def matches(self, enacted: str | None) -> bool:
-        return enacted is not None and (enacted == self.action or enacted.partition("(")[0] == self.action)
+        return enacted is not None and names_action(self.action, enacted)
 
     def __str__(self) -> str:
         return f"did({self.action})"

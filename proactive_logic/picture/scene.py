@@ -17,7 +17,8 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..io.files import read_text
-from ..model import DynamicSystem, ExplicitSystem, StateKey
+from ..model.atoms import family
+from ..model.system import DynamicSystem, ExplicitSystem, StateKey
 
 MAX_STATES = 400
 COLOURS = ((0xD7, 0x30, 0x27), (0xFE, 0xE0, 0x8B), (0x1A, 0x98, 0x50))  # Des 0, 1/2, 1: red, yellow, green
@@ -108,7 +109,7 @@ def build_scene(system: DynamicSystem, start: StateKey, title: str, overlay: lis
         return clock.time_of(system.atoms(s)) if clock is not None else depth[s]
 
     states = list(depth)
-    hidden = (lambda a: a.partition("(")[0] == clock.atom) if clock is not None else (lambda a: False)
+    hidden = (lambda a: family(a) == clock.atom) if clock is not None else (lambda a: False)
     common = frozenset.intersection(*(frozenset(system.atoms(s)) for s in states))
     counter = 0
     for s in sorted(states, key=lambda x: sorted(system.atoms(x))):
@@ -147,10 +148,10 @@ def build_scene(system: DynamicSystem, start: StateKey, title: str, overlay: lis
 
 
 # -- overlays -----------------------------------------------------------------------------
-def run_overlay(loaded, pipeline, run, horizon: int) -> list[OverlayStep]:
+def run_overlay(loaded, pipeline, run, lookahead: int) -> list[OverlayStep]:
     """An observed run, each step labelled with what the run's mode chooses there; at the
     run's last state the robot's action, if it acts now, is drawn to its result."""
-    from ..report import decision_activity
+    from ..pipeline.activity import decision_activity
 
     system = loaded.system
     states = [loaded.state(n) for n in run.states]
@@ -159,7 +160,7 @@ def run_overlay(loaded, pipeline, run, horizon: int) -> list[OverlayStep]:
         label, outcome = "", s
         last = i + 1 == len(states)
         if run.mode is not None:
-            decision = pipeline.decide(s, run.mode, horizon)
+            decision = pipeline.decide(s, run.mode, lookahead)
             chosen = decision.chosen
             if chosen is not None:
                 label = decision_activity(system, decision, chosen)
@@ -173,7 +174,7 @@ def run_overlay(loaded, pipeline, run, horizon: int) -> list[OverlayStep]:
 
 def trace_overlay(path: Path | str, system: DynamicSystem) -> tuple[list[OverlayStep], str]:
     """A trace file written by ``proactive check --trace-out`` (format ``proactive-logic/trace@1``)."""
-    from ..loop.report import TRACE_FORMAT
+    from ..loop.trace import TRACE_FORMAT
 
     file = str(path)
     try:
@@ -229,7 +230,7 @@ def _check_links(system, steps: list, states: list, outcomes: list, file: str) -
     try:
         for i, (s, r) in enumerate(zip(states, outcomes)):
             if clock is not None:
-                times = [a for a in system.atoms(s) if a.partition("(")[0] == clock.atom]
+                times = [a for a in system.atoms(s) if family(a) == clock.atom]
                 if len(times) != 1:
                     raise InputError(file, f"steps[{i}].atoms", f"a state has exactly one {clock.atom}(t) atom, "
                                                                f"found {len(times)}")
@@ -250,7 +251,7 @@ def _results(system, action, state) -> frozenset:
     scenario = getattr(system, "scenario", None)
     if scenario is None:
         return found
-    from ..scenario.atoms import split_atom
+    from ..model.atoms import split_atom
 
     inner = action[5:-1] if action.startswith("tell(") and action.endswith(")") else action
     try:

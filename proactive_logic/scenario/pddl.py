@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Callable
 
 from ..errors import InputError, UnsupportedInput
-from .atoms import ground_text, split_atom
+from ..model.atoms import ground_text, split_atom
 
 StateTest = Callable[[frozenset[str]], bool]
 

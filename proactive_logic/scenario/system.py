@@ -24,10 +24,10 @@ import itertools
 import math
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Iterable
 
 from ..errors import ModelError
-from ..model import ActionName, Atoms, DynamicSystem, ExplicitState, ExplicitSystem
+from ..model.slice import explicit_slice
+from ..model.system import ActionName, Atoms, ExplicitSystem
 from .pddl import GroundAction
 from .spec import Scenario
 
@@ -161,65 +161,12 @@ class ScenarioSystem:
 
     def state_named(self, name: str) -> Atoms:
         if name not in self.scenario.states:
-            raise ModelError("--state", f"unknown state {name!r} (named states: {', '.join(self.scenario.states)})")
+            raise ModelError("state", f"unknown state {name!r} (named states: {', '.join(self.scenario.states)})")
         return self.scenario.states[name]
 
-
-def explicit_slice(
-    system: DynamicSystem, roots: Iterable, horizon: int, names: dict | None = None
-) -> ExplicitSystem:
-    """The part of ``system`` that EqM needs at ``roots`` with look-ahead ``horizon``.
-
-    Contains ``F^k(r)`` and ``F^k(a(r))`` for ``k <= horizon``, and ``a(s')``
-    for every ``s'`` in those ``F^k(r)``; free-run edges are listed from the
-    states less than ``horizon`` steps out, action edges from ``F^k(r)``.  EqM
-    at a root with a look-ahead up to ``horizon`` gives the same values on the
-    slice as on ``system``; other states may be cut short.  States are named
-    by ``names`` (atoms -> name) where given, else ``q1, q2, ...`` in the
-    order of their sorted atoms.
-    """
-    names = dict(names or {})
-    roots = list(dict.fromkeys(roots))
-    free_edges: dict = {}
-    action_edges: dict = {a: {} for a in system.actions}
-    states: set = set(roots)
-
-    def walk(starts: Iterable, with_actions: bool) -> None:
-        layer = set(starts)
-        for depth in range(horizon + 1):
-            nxt = set()
-            for s in layer:
-                states.add(s)
-                if with_actions:
-                    for a in system.actions:
-                        res = system.results(a, s)
-                        if res is not None:
-                            action_edges[a][s] = res
-                            states.update(res)
-                if depth < horizon and s not in free_edges:
-                    free_edges[s] = system.successors(s)
-                    nxt.update(free_edges[s])
-                elif depth < horizon:
-                    nxt.update(free_edges[s])
-            layer = nxt
-
-    walk(roots, with_actions=True)
-    walk({x for a in system.actions for r in roots for x in (system.results(a, r) or ())}, with_actions=False)
-
-    taken = set(names.values())
-    counter = 0
-    unnamed = sorted((s for s in states if s not in names), key=lambda s: sorted(system.atoms(s)))
-    for s in unnamed:
-        counter += 1
-        while f"q{counter}" in taken:
-            counter += 1
-        names[s] = f"q{counter}"
-    ordered = sorted(states, key=lambda s: (s not in roots, names[s]))
-    return ExplicitSystem(
-        states={names[s]: ExplicitState(names[s], frozenset(system.atoms(s)), system.des(s)) for s in ordered},
-        free_run={names[s]: frozenset(names[t] for t in succ) for s, succ in free_edges.items() if succ},
-        action_map={
-            a: {names[s]: frozenset(names[t] for t in res) for s, res in m.items()} for a, m in action_edges.items()
-        },
-        horizon=horizon,
-    )
+    def named_slice(self, roots: list[str] | None, lookahead: int) -> ExplicitSystem:
+        """The slice EqM needs at the named states ``roots`` (default: every named
+        state) with look-ahead ``lookahead``, its states named as the scenario names them."""
+        names = {atoms: name for name, atoms in self.scenario.states.items()}
+        chosen = [self.state_named(n) for n in (roots if roots is not None else self.scenario.states)]
+        return explicit_slice(self, chosen, lookahead, names)

@@ -1,0 +1,174 @@
+"""``proactive``'s argument parser: one sub-parser per command."""
+
+from __future__ import annotations
+
+import argparse
+
+from .. import __version__
+from ..pipeline.decision import MODES
+from ..vocabulary import AspEncoding, Checker, EngineName, PictureFormat, PolicyName, words
+from . import check, commands
+from .options import (
+    EXIT_CODES_HELP, Parser, conventions_option, engine_and_json, engine_options, json_option, lookahead_option,
+    planner_options, positive, scenario_argument, solver_timeout_option, start_option, subcommand, system_argument,
+    whole
+)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = Parser(
+        prog="proactive",
+        description="Proactive robots by human intention recognition and equilibrium maintenance, computed exactly.",
+        epilog=EXIT_CODES_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--version", action="version", version=f"proactive-logic {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
+    for add in (_opps, _run, _recognize, _reproduce, _crosscheck, _check, _graph, _export_facts, _prove, _export):
+        add(sub)
+    return parser
+
+
+def _opps(sub) -> None:
+    p = subcommand(sub, "opps", "opportunities, Eq and EqM's choice at a state",
+                   "Every inferred opportunity Opp_i(a, s, k) > 0, Eq(s, K) and the chosen one.")
+    p.add_argument("system", metavar="SYSTEM", help="explicit-system JSON file or scenario directory")
+    which = p.add_mutually_exclusive_group(required=True)
+    which.add_argument("--state", metavar="S", help="the state to evaluate (a scenario's named state)")
+    which.add_argument("--all-states", action="store_true", help="every state (a scenario's named states)")
+    lookahead_option(p)
+    engine_and_json(p)
+    p.set_defaults(func=commands.cmd_opps)
+
+
+def _run(sub) -> None:
+    p = subcommand(sub, "run", "the pipeline at each state of an observed run (the paper's tables)",
+                   "For each labelled state of an observed run: the opportunities inferred and the activity chosen.")
+    scenario_argument(p)
+    p.add_argument("--mode", choices=MODES, help="which proactive system to run (default: all three)")
+    p.add_argument("--run", metavar="LABEL", help="which observed run (default: the mode's run, else the first)")
+    lookahead_option(p)
+    engine_and_json(p)
+    planner_options(p)
+    p.set_defaults(func=commands.cmd_run)
+
+
+def _recognize(sub) -> None:
+    p = subcommand(sub, "recognize", "human intention recognition on any STRIPS-style PDDL domain",
+                   "The shortest plan to each goal (Fast Downward, optimal), the intention and the next action.")
+    p.add_argument("--domain", required=True, metavar="D.pddl")
+    p.add_argument("--problem", required=True, metavar="P.pddl", help="its initial state is used; its :goal is ignored")
+    p.add_argument("--goals", required=True, metavar="GOALS", help="one goal per line, e.g. (and (taken bread) (taken butter))")
+    p.add_argument("--observations", metavar="OBS", help="ground actions, one per line, applied from the initial state")
+    json_option(p)
+    planner_options(p)
+    p.set_defaults(func=commands.cmd_recognize)
+
+
+def _reproduce(sub) -> None:
+    p = subcommand(sub, "reproduce", "the paper's Tables 2, 3 and 4 beside the computed ones",
+                   "Every cell of the paper's tables (paper_tables.toml in the scenario) beside the computed value.")
+    scenario_argument(p)
+    engine_and_json(p)
+    planner_options(p)
+    p.set_defaults(func=commands.cmd_reproduce)
+
+
+def _crosscheck(sub) -> None:
+    p = subcommand(sub, "crosscheck", "every EqM value by every engine, compared",
+                   "Every Opp_i(a, s, k), Eq(s, K) and the chosen opportunity at every state, by each engine; "
+                   "exit 1 on any mismatch.")
+    p.add_argument("system", metavar="SYSTEM_OR_SCENARIO", help="explicit-system JSON file or scenario directory")
+    p.add_argument("--engines", metavar="LIST",
+                   help=f"comma-separated, first is the baseline (default: reference,asp,smt; scenarios also "
+                        f"asp-factored); from {words(EngineName)}")
+    lookahead_option(p)
+    conventions_option(p)
+    solver_timeout_option(p)
+    json_option(p)
+    p.set_defaults(func=commands.cmd_crosscheck)
+
+
+def _check(sub) -> None:
+    p = subcommand(sub, "check", "LTLf properties of the closed loop, checked on every trace, with counterexamples",
+                   "Whether a property holds on every trace of the closed loop (policy, free-run, the human ignoring "
+                   "messages) from the start state, up to the length H; a violation comes with a counterexample "
+                   "trace, replayed by the reference simulator. The language and the loop: docs/properties.md.")
+    system_argument(p)
+    what = p.add_mutually_exclusive_group(required=True)
+    what.add_argument("--property", metavar="FORMULA", help="an LTLf formula, e.g. 'G (outside(user) -> warned(user))'")
+    what.add_argument("--all", action="store_true",
+                      help="every property of the properties file, each against its expected outcomes; exit 1 if one differs")
+    p.add_argument("--policy", choices=tuple(PolicyName),
+                   help=f"{words(PolicyName)} (with --all: only this one)")
+    p.add_argument("--properties", metavar="FILE", help="with --all: the file (default: SCENARIO/properties.toml)")
+    p.add_argument("-H", "--length", "--horizon", dest="length", type=whole, metavar="H",
+                   help="traces of at most H steps (default: to the end of the free-run; the loop must then be "
+                        "acyclic; --horizon is the old spelling)")
+    lookahead_option(p, help="EqM's look-ahead K (default: the scenario's)", old_spelling=False)
+    start_option(p)
+    p.add_argument("--checker", choices=tuple(Checker), default=Checker.ASP,
+                   help="asp: clingo, incremental (default); explicit: the Python checker")
+    p.add_argument("--trace-out", metavar="FILE", help="write the counterexample as JSON (proactive-logic/trace@1)")
+    p.add_argument("--facts-out", metavar="FILE",
+                   help="write the loop and the formula as facts for encodings/asp/loop.lp, "
+                        "to run with clingo alone (see encodings/README.md)")
+    engine_options(p, "which engine computes EqM's choices (default: reference; the replay always uses reference)",
+                   show_encoding=False)
+    conventions_option(p)
+    solver_timeout_option(p)
+    json_option(p)
+    planner_options(p)
+    p.set_defaults(func=check.cmd_check)
+
+
+def _graph(sub) -> None:
+    p = subcommand(sub, "graph", "draw the state graph (the paper's Figure 3), with a run or a trace over it",
+                   "States as nodes (name, distinguishing atoms, Des on one red-to-green scale), free-run transitions "
+                   "as arrows, laid out by time step; optionally an observed run (--run) or a counterexample trace of "
+                   "proactive check (--trace) drawn over it, with the robot's actions on the edges.")
+    system_argument(p)
+    p.add_argument("-o", "--output", required=True, metavar="FILE", help="FILE.svg, FILE.png or FILE.dot")
+    p.add_argument("--format", choices=tuple(PictureFormat), help="default: from the file name")
+    p.add_argument("--run", metavar="LABEL", help="draw this observed run over the free-run")
+    p.add_argument("--trace", metavar="FILE", help="draw this trace (proactive check --trace-out) over the free-run")
+    start_option(p)
+    lookahead_option(p)
+    engine_options(p, argparse.SUPPRESS, show_encoding=False)
+    planner_options(p)
+    p.set_defaults(func=commands.cmd_graph)
+
+
+def _export_facts(sub) -> None:
+    p = subcommand(sub, "export-facts", "write ASP facts for the plain clingo executable (see encodings/README.md)",
+                   "Write the system as facts for encodings/asp/eqm.lp (explicit) or factored.lp + eqm.lp (factored).")
+    p.add_argument("system", metavar="SYSTEM", help="explicit-system JSON file or scenario directory")
+    p.add_argument("-o", "--output", required=True, metavar="FILE", help="output file ('-' for standard output)")
+    p.add_argument("--encoding", choices=tuple(AspEncoding), default=AspEncoding.EXPLICIT)
+    p.add_argument("--state", metavar="S", help="the state to evaluate (default: all; required for factored)")
+    lookahead_option(p)
+    p.set_defaults(func=commands.cmd_export_facts)
+
+
+def _prove(sub) -> None:
+    p = subcommand(sub, "prove", "the theorem catalogue, proved by z3 and cvc5 or refuted with a counterexample",
+                   "Every theorem of the catalogue (proactive_logic/verify/catalogue.py) for every system up to the "
+                   "bound; exit 0 only when every outcome is the expected one.")
+    p.add_argument("--theorem", metavar="NAME", help="one theorem (default: all)")
+    p.add_argument("--list", action="store_true", help="list the theorems and stop")
+    p.add_argument("--bound", type=positive, default=4, metavar="N", help="systems of up to N states (default: 4)")
+    lookahead_option(p, default=3, help="look-aheads up to K (default: 3; --horizon is the old spelling)")
+    p.add_argument("--output-dir", default="proofs-out", metavar="DIR",
+                   help="where counterexamples (.json) and unknown queries (.smt2) go (default: proofs-out)")
+    solver_timeout_option(p)
+    json_option(p)
+    p.set_defaults(func=commands.cmd_prove)
+
+
+def _export(sub) -> None:
+    p = subcommand(sub, "export", "write a scenario's compiled system as explicit-system JSON",
+                   "Write the states EqM needs at the scenario's named states (look-ahead K) as explicit-system JSON.")
+    p.add_argument("scenario", metavar="SCENARIO", help="scenario directory")
+    p.add_argument("-o", "--output", required=True, metavar="FILE", help="output file ('-' for standard output)")
+    lookahead_option(p)
+    p.set_defaults(func=commands.cmd_export)

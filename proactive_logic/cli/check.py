@@ -1,0 +1,150 @@
+"""``proactive check``: one property (``--property``) or every expectation of
+a properties file (``--all``), each checked on the closed loop."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import ExitCode, InputError
+from ..io.files import check_writable
+from ..io.resources import builtin_scenario
+from ..loop.check import check, check_vocabulary, mentions_intention
+from ..loop.closed_loop import ClosedLoop, Policy, loop_of
+from ..loop.properties import PROPERTIES_FILE, Expectation, Property, read_properties
+from ..ltlf.syntax import parse
+from ..progress import Progress
+from ..report.loop import counterexample_table, trace_json, verdict_json, verdict_line
+from ..report.table import render
+from ..scenario.loading import Loaded, load
+from .common import answer, conventions_of, engine_of, pipeline_of, print_json, start_of, write_output
+
+
+@dataclass(frozen=True)
+class Job:
+    """One expectation of a properties file, with the loop it is checked on."""
+
+    prop: Property
+    expectation: Expectation
+    start: str
+    loop: ClosedLoop
+
+
+class Loops:
+    """The closed loops of one loaded system: one engine and one pipeline serve every policy."""
+
+    def __init__(self, loaded: Loaded, args: argparse.Namespace) -> None:
+        self.loaded, self.args = loaded, args
+        self.engine = engine_of(loaded, args)
+        self.pipeline = pipeline_of(loaded, args, self.engine) if loaded.scenario is not None else None
+
+    def of(self, policy: str, lookahead: int | None, formula) -> ClosedLoop:
+        K = self.loaded.lookahead if lookahead is None else lookahead
+        return loop_of(self.loaded, Policy(policy, K), self.engine, self.pipeline, mentions_intention(formula),
+                       conventions_of(self.args))
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    loaded = load(args.system if args.system is not None else builtin_scenario())
+    for option, value in (("--trace-out", args.trace_out), ("--facts-out", args.facts_out), ("--lookahead", args.lookahead),
+                          ("--length", args.length), ("--state", args.state)):
+        if value is not None and args.all:
+            raise InputError(None, option, "works with one --property; with --all each expectation sets its own "
+                                           "(lookahead, length, start in the properties file)")
+    for output in (args.trace_out, args.facts_out):
+        if output is not None and output != "-":
+            check_writable(output)
+    if args.property is not None and args.policy is None:
+        raise InputError(None, "--policy", "give the policy whose loop --property is checked on")
+    loops = Loops(loaded, args)
+    if args.property is not None:
+        return _check_one(loaded, loops, args)
+    return _check_all(loaded, loops, args)
+
+
+def _check_one(loaded: Loaded, loops: Loops, args: argparse.Namespace) -> int:
+    system = loaded.system
+    start_name = start_of(loaded, args)
+    start = loaded.state(start_name)
+    formula = parse(args.property)
+    loop = loops.of(args.policy, args.lookahead, formula)
+    check_vocabulary(formula, loop, (None, "--property"), args.property)
+    with Progress(1, "check") as progress:
+        verdict = check(loop, start, formula, args.length, args.checker, args.solver_timeout, progress)
+    if args.facts_out:
+        from ..loop.asp_check import loop_facts
+        from ..loop.graph import explore
+
+        facts, _, den = loop_facts(explore(loop, start, args.length), formula)
+        write_output(args.facts_out, f"% proactive-logic loop facts for encodings/asp/loop.lp: {formula}\n"
+                                     f"% policy {verdict.policy}, K = {verdict.lookahead}, from {start_name}; "
+                                     f"values over den = {den}\n"
+                                     f"% run: python -m proactive_logic.loop.asp_check {args.facts_out} {verdict.length}\n"
+                                     + facts)
+    if args.trace_out and not verdict.holds:
+        write_output(args.trace_out, json.dumps(trace_json(system, verdict, loaded.source, start_name), indent=2) + "\n")
+    if args.json:
+        print_json(verdict_json(system, verdict, loaded.source, start_name))
+    else:
+        print(verdict_line(verdict, start_name))
+        if verdict.counterexample is not None:
+            print(counterexample_table(system, verdict.counterexample))
+    if args.trace_out and verdict.holds:
+        print(f"no counterexample; {args.trace_out} not written", file=sys.stderr)
+    return ExitCode.OK if verdict.holds else ExitCode.NEGATIVE
+
+
+def _jobs(loaded: Loaded, loops: Loops, file: Path, properties: list[Property], policy: str | None) -> list[Job]:
+    """Every expectation of the file (for ``policy`` only, if given), checked for consistency first."""
+    initial = loaded.scenario.initial if loaded.scenario else None
+    jobs = []
+    for prop in properties:
+        for e in prop.expectations:
+            if policy is not None and e.policy != policy:
+                continue
+            place = prop.place.replace(".formula", ".expect")
+            if e.start is None and initial is None:
+                raise InputError(str(file), place, "give start: this system has no initial state")
+            start = e.start or initial
+            try:
+                loaded.state(start)
+            except InputError as error:
+                raise InputError(str(file), place, error.problem) from None
+            loop = loops.of(e.policy, e.lookahead, prop.formula)
+            check_vocabulary(prop.formula, loop, (str(file), prop.place), prop.text)
+            jobs.append(Job(prop, e, start, loop))
+    if not jobs:
+        raise InputError(str(file), None, f"no expected outcome for policy {policy}")
+    return jobs
+
+
+def _check_all(loaded: Loaded, loops: Loops, args: argparse.Namespace) -> int:
+    if args.properties:
+        file = Path(args.properties)
+    elif loaded.scenario is not None:
+        file = loaded.scenario.directory / PROPERTIES_FILE
+    else:
+        raise InputError(loaded.source, "--properties", "an explicit system has no scenario directory: give --properties FILE")
+    properties = read_properties(file)
+    jobs = _jobs(loaded, loops, file, properties, args.policy)
+    rows, records, ok = [], [], True
+    with Progress(len(jobs), "check --all") as progress:
+        for job in jobs:
+            prop, e = job.prop, job.expectation
+            progress.working_on(f"{prop.name} ({e.policy})")
+            verdict = check(job.loop, loaded.state(job.start), prop.formula, e.length, args.checker, args.solver_timeout)
+            progress.advance()
+            good = verdict.word == e.outcome
+            ok = ok and good
+            records.append({"property": prop.name, "says": prop.says, "expected": e.outcome, "as_expected": good,
+                            "start": job.start, **verdict_json(loaded.system, verdict, loaded.source, job.start)})
+            rows.append([prop.name, verdict.policy, job.start, str(verdict.lookahead), str(verdict.length),
+                         verdict.word + ("" if good else f" (EXPECTED {e.outcome.upper()})"), str(verdict.traces),
+                         str(verdict.states), f"{verdict.seconds:.2f} s"])
+    return answer(args, {"source": loaded.source, "properties": str(file), "checks": records, "all_as_expected": ok},
+                  lambda: [f"{file}: {len(properties)} properties, {len(records)} checks",
+                           render(["property", "policy", "from", "K", "H", "verdict", "traces", "states", "time"], rows),
+                           "all as expected" if ok else "NOT ALL AS EXPECTED"], ok)

@@ -1,0 +1,217 @@
+"""The commands of ``proactive``, one function each, thin: they open what the
+arguments name, call the layer that does the work and print with
+:mod:`proactive_logic.report`.  ``check`` is in :mod:`.check`."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..engines.protocol import make_engine, prepare
+from ..errors import ExitCode, InputError
+from ..hirr.files import recognize_files
+from ..io.explicit_json import dumps_explicit_system
+from ..io.files import check_writable, write_atomically
+from ..io.resources import builtin_scenario
+from ..pipeline.decision import MODES
+from ..progress import Progress
+from ..report.decisions import decision_table, evaluation_json, evaluation_table, reproduction_table, step_json
+from ..report.table import render
+from ..scenario.loading import load, load_scenario
+from ..scenario.system import ScenarioSystem
+from ..verify.crosscheck import crosscheck
+from ..verify.reproduce import reproduce
+from ..vocabulary import AspEncoding, EngineName, PictureFormat, words
+from .common import answer, conventions_of, engine_of, lookahead_of, pipeline_of, print_json, start_of, write_output
+
+
+def cmd_opps(args: argparse.Namespace) -> int:
+    loaded = load(args.system)
+    lookahead = lookahead_of(loaded, args)
+    engine = engine_of(loaded, args)
+    states = loaded.all_states() if args.all_states else [loaded.state(args.state)]
+    prepare(engine, states, lookahead)
+    evaluations = [engine.evaluate(s, lookahead) for s in states]
+    if args.json:
+        objects = [evaluation_json(loaded.system, ev, engine.name) for ev in evaluations]
+        print_json({"states": objects} if args.all_states else objects[0])
+    else:
+        print(f"{loaded.source}: K = {lookahead}, engine {engine.name}")
+        print(evaluation_table(loaded, [(loaded.system.label(ev.state), ev) for ev in evaluations]))
+    return ExitCode.OK
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    loaded = load_scenario(args.scenario)
+    scenario = loaded.scenario
+    assert scenario is not None
+    lookahead = lookahead_of(loaded, args)
+    pipeline = pipeline_of(loaded, args)
+    modes = [args.mode] if args.mode else list(MODES)
+    documents = []
+    for mode in modes:
+        run = scenario.run(args.run, mode)
+        steps = [(label, pipeline.decide(loaded.state(label), mode, lookahead)) for label in run.states]
+        if args.json:
+            documents.append(
+                {"scenario": scenario.name, "mode": mode, "steps": [step_json(loaded.system, l, d) for l, d in steps]}
+            )
+        else:
+            print(f"{scenario.name}: mode {mode}, run {run.label}, K = {lookahead}")
+            print(decision_table(loaded, steps))
+            print()
+    if args.json:
+        print_json(documents[0] if args.mode else {"scenario": scenario.name, "modes": documents})
+    return ExitCode.OK
+
+
+def cmd_recognize(args: argparse.Namespace) -> int:
+    result = recognize_files(args.domain, args.problem, args.goals, args.observations, args.planner, args.planner_timeout)
+    if args.json:
+        print_json(result)
+    else:
+        for goal, length in result["plan_lengths"].items():
+            print(f"{goal}: {'unsolvable' if length is None else f'{length} action(s)'}")
+        print(f"intention: {result['intention'] or 'none'}")
+        if result["intention"]:
+            print(f"plan: {' '.join(result['plan']) or '(empty)'}")
+            print(f"next action: {result['next_action']}")
+    return ExitCode.OK
+
+
+def cmd_reproduce(args: argparse.Namespace) -> int:
+    loaded = load_scenario(args.scenario)
+    cells = reproduce(loaded, pipeline_of(loaded, args))
+    bad = sum(not c.match for c in cells)
+    return answer(args, {"cells": [c.to_json() for c in cells], "mismatches": bad},
+                  lambda: [reproduction_table(cells), f"{len(cells)} cells compared, {bad} mismatch(es)"], not bad)
+
+
+def cmd_crosscheck(args: argparse.Namespace) -> int:
+    loaded = load(args.system)
+    lookahead = lookahead_of(loaded, args)
+    if args.engines:
+        names = [n.strip() for n in args.engines.split(",")]
+    else:
+        names = [n for n in EngineName if loaded.scenario is not None or n is not EngineName.ASP_FACTORED]
+    engines = [make_engine(n, loaded.system, conventions_of(args), timeout=args.solver_timeout) for n in names]
+    states = loaded.all_states()
+    with Progress(len(states), "crosscheck") as progress:
+        report = crosscheck(loaded.system, engines, states, lookahead, progress)
+
+    def text() -> list[str]:
+        lines = [f"{loaded.source}: K = {lookahead}, engines {', '.join(report.engines)}",
+                 f"{report.states} states, {report.quantities} quantities (every Opp_i(a, s, k), Eq and the choice), "
+                 f"{report.values} values compared: {len(report.mismatches)} mismatch(es)"]
+        if report.mismatches:
+            rows = [[m.state, m.action or "-", m.kind, "-" if m.k is None else str(m.k),
+                     "\n".join(f"{e}: {v}" for e, v in m.values.items())] for m in report.mismatches]
+            lines.append(render(["state", "action", "type", "k", "values"], rows))
+        return lines
+
+    return answer(args, report.to_json(), text, not report.mismatches)
+
+
+def cmd_graph(args: argparse.Namespace) -> int:
+    from ..picture.draw import render as draw
+    from ..picture.scene import build_scene, run_overlay, trace_overlay
+
+    fmt = args.format or Path(args.output).suffix.lstrip(".").lower()
+    if fmt not in tuple(PictureFormat):
+        raise InputError(args.output, None, f"cannot tell the format from the name; give --format ({words(PictureFormat)}) "
+                                            f"or a name ending in .svg, .png or .dot")
+    if args.run and args.trace:
+        raise InputError(None, "--trace", "draw either an observed run (--run) or a trace (--trace), not both")
+    if args.state and (args.run or args.trace):
+        raise InputError(None, "--state", "a run or a trace starts where it starts; --state is for the free-run alone")
+    check_writable(args.output)
+    loaded = load(args.system if args.system is not None else builtin_scenario())
+    system = loaded.system
+    name = loaded.scenario.name if loaded.scenario else Path(loaded.source).stem
+    overlay, overlay_title = [], None
+    if args.run:
+        if loaded.scenario is None:
+            raise InputError(loaded.source, "--run", "observed runs are a scenario's; this is an explicit system")
+        run = loaded.scenario.run(args.run)
+        lookahead = lookahead_of(loaded, args)
+        overlay = run_overlay(loaded, pipeline_of(loaded, args), run, lookahead)
+        overlay_title = f"observed run {run.label}" + (f", the robot's choices in mode {run.mode} (K = {lookahead})"
+                                                       if run.mode else "")
+        title = f"{name}: observed run {run.label}"
+    elif args.trace:
+        overlay, overlay_title = trace_overlay(args.trace, system)
+        title = f"{name}: counterexample trace"
+    else:
+        title = f"{name}: the free-run from {start_of(loaded, args)}"
+    start = overlay[0].state if overlay else loaded.state(start_of(loaded, args))
+    scene = build_scene(system, start, title, overlay, overlay_title)
+    write_atomically(args.output, draw(scene, fmt))
+    print(f"wrote {args.output} ({fmt}, {len(scene.nodes)} states, {len(scene.edges)} edges)", file=sys.stderr)
+    return ExitCode.OK
+
+
+def cmd_export_facts(args: argparse.Namespace) -> int:
+    from ..engines.asp import explicit_facts, factored_facts
+
+    loaded = load(args.system)
+    lookahead = lookahead_of(loaded, args)
+    system = loaded.system
+    d = system.des_denominator()
+    if args.encoding == AspEncoding.FACTORED:
+        if not isinstance(system, ScenarioSystem):
+            raise InputError(loaded.source, None, "the factored encoding needs a scenario directory")
+        if args.state is None:
+            raise InputError(None, "--state", "the factored encoding evaluates one state: give --state")
+        facts = factored_facts(system, loaded.state(args.state))
+        programs = "encodings/asp/factored.lp encodings/asp/eqm.lp"
+    else:
+        if args.state:
+            loaded.state(args.state)
+        if isinstance(system, ScenarioSystem):
+            assert loaded.scenario is not None
+            current = [args.state] if args.state else list(loaded.scenario.states)
+            system = system.named_slice(current, lookahead)
+        else:
+            current = [args.state] if args.state else list(system.states)
+        facts = explicit_facts(system, current, d)  # scaled by the whole model's denominator, as the header says
+        programs = "encodings/asp/eqm.lp"
+    header = (f"% proactive-logic facts for {programs}, from {loaded.source}\n"
+              f"% run: python -m clingo {programs} {args.output} -c horizon={lookahead} -c den={d}\n")
+    write_output(args.output, header + facts)
+    return ExitCode.OK
+
+
+def cmd_prove(args: argparse.Namespace) -> int:
+    from ..report.proofs import proof_table
+    from ..verify.catalogue import CATALOGUE
+    from ..verify.prover import run_theorem
+
+    theorems = CATALOGUE
+    if args.theorem:
+        theorems = [t for t in CATALOGUE if t.name == args.theorem]
+        if not theorems:
+            raise InputError(None, "--theorem", f"unknown theorem {args.theorem!r} (see proactive prove --list)")
+    if args.list:
+        for t in CATALOGUE:
+            print(f"{t.name}: {t.statement} [{t.conventions.name}; expected {t.expected}]")
+        return ExitCode.OK
+    records = []
+    with Progress(len(theorems), "prove") as progress:
+        for t in theorems:
+            progress.working_on(t.name)
+            records.append(run_theorem(t, args.bound, args.lookahead, Path(args.output_dir), args.solver_timeout))
+            progress.advance()
+    ok = all(r.as_expected for r in records)
+    return answer(args, {"bound": args.bound, "lookahead": args.lookahead, "horizon": args.lookahead,
+                         "theorems": [r.to_json() for r in records], "all_as_expected": ok},
+                  lambda: [proof_table(records), f"{len(records)} theorems, {'all as expected' if ok else 'NOT ALL AS EXPECTED'}"],
+                  ok)
+
+
+def cmd_export(args: argparse.Namespace) -> int:
+    loaded = load_scenario(args.scenario)
+    system = loaded.system
+    assert isinstance(system, ScenarioSystem)
+    write_output(args.output, dumps_explicit_system(system.named_slice(None, lookahead_of(loaded, args))))
+    return ExitCode.OK

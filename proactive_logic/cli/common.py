@@ -1,0 +1,71 @@
+"""What several commands share: opening the engine and the pipeline the
+arguments name, the start state, and writing the output."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Callable
+
+from ..engines.protocol import make_engine
+from ..errors import ExitCode, InputError
+from ..io.files import write_atomically
+from ..model.conventions import NAMED as CONVENTIONS
+from ..model.conventions import Conventions
+from ..pipeline.decision import Pipeline
+from ..scenario.loading import Loaded
+from ..scenario.system import ScenarioSystem
+from ..vocabulary import AspEncoding, engine_name
+
+
+def conventions_of(args: argparse.Namespace) -> Conventions:
+    return CONVENTIONS[getattr(args, "conventions", "default")]
+
+
+def lookahead_of(loaded: Loaded, args: argparse.Namespace) -> int:
+    """``-K`` if given, else the system's own look-ahead."""
+    return loaded.lookahead if args.lookahead is None else args.lookahead
+
+
+def engine_of(loaded: Loaded, args: argparse.Namespace):
+    name = engine_name(args.engine, getattr(args, "asp_encoding", AspEncoding.EXPLICIT))
+    return make_engine(name, loaded.system, conventions_of(args), timeout=getattr(args, "solver_timeout", None))
+
+
+def pipeline_of(loaded: Loaded, args: argparse.Namespace, engine=None) -> Pipeline:
+    assert loaded.scenario is not None and isinstance(loaded.system, ScenarioSystem)
+    return Pipeline(loaded.scenario, loaded.system, engine or engine_of(loaded, args), args.planner, args.planner_timeout)
+
+
+def start_of(loaded: Loaded, args: argparse.Namespace) -> str:
+    """The start state's name: --state, else the scenario's initial state."""
+    name = args.state or (loaded.scenario.initial if loaded.scenario else None)
+    if name is None:
+        raise InputError(loaded.source, "--state", "give the start state with --state (this system has no initial state)")
+    loaded.state(name)
+    return name
+
+
+def write_output(output: str, text: str) -> None:
+    """An output file, or standard output for ``-``."""
+    if output == "-":
+        sys.stdout.write(text)
+    else:
+        write_atomically(output, text)
+        print(f"wrote {output}", file=sys.stderr)
+
+
+def print_json(data: object) -> None:
+    print(json.dumps(data, indent=2))
+
+
+def answer(args: argparse.Namespace, document: dict, text: Callable[[], list[str]], ok: bool) -> int:
+    """A check's answer: the JSON ``document`` with ``--json``, else the lines of
+    ``text()``; exit 0 when ``ok``, else 1."""
+    if args.json:
+        print_json(document)
+    else:
+        for line in text():
+            print(line)
+    return ExitCode.OK if ok else ExitCode.NEGATIVE

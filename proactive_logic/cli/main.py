@@ -1,0 +1,52 @@
+"""``proactive``'s entry point: parse, run the command, turn every error into
+one line and its exit code (:mod:`proactive_logic.errors`)."""
+
+from __future__ import annotations
+
+import os
+import sys
+from typing import Sequence
+
+from ..errors import ExitCode, InputError, ModelError, ProactiveError
+from .arguments import build_parser
+
+FLAGS = {"state": "--state", "policy": "--policy", "lookahead": "--lookahead", "length": "--length",
+         "engine": "--engine", "checker": "--checker"}
+"""Errors of the layers below name a parameter (``state``); on the command line
+the user gave it as a flag.  A file's key of the same name is not a flag: only
+errors that name no file are rewritten, and ``state`` (no file has a key of
+that name: it is the state a command was asked about)."""
+
+
+def _as_given(error: ProactiveError) -> ProactiveError:
+    if isinstance(error, ModelError) and error.place in FLAGS:
+        return ModelError(FLAGS[error.place], error.problem)
+    if isinstance(error, InputError) and (error.file is None or error.place == "state") and error.place in FLAGS:
+        return type(error)(error.file, FLAGS[error.place], error.problem)
+    return error
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as done:  # --help, --version, or a usage error (already printed)
+        return int(done.code or 0)
+    if args.command is None:
+        parser.print_help()
+        return ExitCode.BAD_INPUT
+    try:
+        return int(args.func(args))
+    except ProactiveError as error:
+        print(f"proactive: {_as_given(error)}", file=sys.stderr)
+        return int(error.exit_code)
+    except KeyboardInterrupt:
+        print("proactive: interrupted", file=sys.stderr)
+        return int(ExitCode.INTERRUPTED)
+    except BrokenPipeError:
+        return int(ExitCode.OK)
+    except Exception as error:  # a bug: one line, unless debugging
+        if os.environ.get("PROACTIVE_DEBUG"):
+            raise
+        print(f"proactive: internal error: {type(error).__name__}: {error} (set PROACTIVE_DEBUG=1 for a traceback)", file=sys.stderr)
+        return int(ExitCode.INTERNAL)

@@ -1,0 +1,146 @@
+"""The shared pieces of ``proactive``'s command line: argument types, the
+options several commands take, the examples of each ``--help`` and the
+exit-code epilogue (made from :data:`proactive_logic.errors.EXIT_MEANINGS`).
+
+Names: ``-K/--lookahead`` is EqM's look-ahead K everywhere; ``-H/--length``
+is the length H of ``check``'s traces.  ``--horizon`` is the old spelling of
+both (K everywhere but ``check``, where it is H) and stays accepted.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from ..errors import EXIT_MEANINGS, ExitCode
+from ..hirr.planner import DEFAULT_PLANNER, DEFAULT_TIMEOUT
+from ..model.conventions import NAMED as CONVENTIONS
+from ..vocabulary import CLI_ENGINES, AspEncoding
+
+EXIT_CODES_HELP = "exit codes:\n" + "".join(f"  {int(code):<3} {meaning}\n" for code, meaning in EXIT_MEANINGS.items())
+
+EXAMPLES = {
+    "opps": ["proactive opps examples/hiking --state s2.0", "proactive opps examples/hiking --all-states -K 1 --json"],
+    "run": ["proactive run", "proactive run examples/hiking --mode eqm --json", "proactive run examples/hiking --mode hirr"],
+    "recognize": [
+        "proactive recognize --domain examples/breakfast/domain.pddl --problem examples/breakfast/problem.pddl "
+        "--goals examples/breakfast/goals.txt --observations examples/breakfast/observations.txt --json"
+    ],
+    "reproduce": ["proactive reproduce"],
+    "crosscheck": ["proactive crosscheck examples/hiking", "proactive crosscheck examples/hiking --engines reference,smt --json"],
+    "export-facts": ["proactive export-facts examples/hiking -o hiking-facts.lp",
+                     "proactive export-facts examples/hiking --encoding factored --state s2.0 -o s20.lp"],
+    "export": ["proactive export examples/hiking -o hiking.json"],
+    "graph": [
+        "proactive graph -o hiking.svg",
+        "proactive graph examples/hiking --run table4 -o table4.png",
+        "proactive graph examples/hiking --format dot -o hiking.dot",
+    ],
+    "check": [
+        "proactive check --policy eqm --property '!(!did(warn) U (outside(user) & current_weather(hail)))'",
+        "proactive check examples/hiking --policy none --property 'G !(outside(user) & current_weather(hail))' "
+        "--trace-out hail.json   # exit 1",
+        "proactive check examples/hiking --policy eqm -K 1 -H 3 --property 'G des >= 0.5' --json",
+        "proactive check examples/hiking --all --checker explicit",
+    ],
+    "prove": ["proactive prove --theorem k-zero-is-opp0", "proactive prove --theorem desirable-state-in-equilibrium --json"],
+}
+"""The examples shown by each subcommand's --help (a test runs every one; ``# exit N``
+marks an example whose answer is another exit code than 0)."""
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line and exit code 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(ExitCode.BAD_INPUT, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def whole(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
+    return value
+
+
+def positive(text: str) -> int:
+    value = whole(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    return value
+
+
+def seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
+    return value
+
+
+def subcommand(sub, name: str, help: str, description: str) -> argparse.ArgumentParser:
+    epilog = "examples:\n" + "".join(f"  {line}\n" for line in EXAMPLES[name]) + "\n" + EXIT_CODES_HELP
+    return sub.add_parser(
+        name, help=help, description=description, epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+
+
+def lookahead_option(p: argparse.ArgumentParser, default: int | None = None, help: str | None = None,
+                     old_spelling: bool = True) -> None:
+    """``-K/--lookahead``; ``--horizon`` too unless the command uses it for H (``check``)."""
+    flags = ("-K", "--lookahead", "--horizon") if old_spelling else ("-K", "--lookahead")
+    p.add_argument(*flags, dest="lookahead", type=whole, metavar="K", default=default,
+                   help=help or "EqM's look-ahead K (default: the system's own; --horizon is the old spelling)")
+
+
+def planner_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--planner", default=DEFAULT_PLANNER, metavar="NAME",
+                   help=f"unified-planning engine for the human's plans (default: {DEFAULT_PLANNER}, A* with LM-cut)")
+    p.add_argument("--planner-timeout", type=seconds, default=DEFAULT_TIMEOUT, metavar="SECONDS",
+                   help=f"time limit of one planner call (default: {DEFAULT_TIMEOUT:g})")
+
+
+def scenario_argument(p: argparse.ArgumentParser) -> None:
+    p.add_argument("scenario", metavar="SCENARIO", nargs="?", help="scenario directory (default: built-in hiking)")
+
+
+def system_argument(p: argparse.ArgumentParser) -> None:
+    p.add_argument("system", metavar="SCENARIO", nargs="?",
+                   help="scenario directory or explicit-system JSON (default: built-in hiking)")
+
+
+def start_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--state", metavar="S", help="the start state (default: the scenario's initial state)")
+
+
+def json_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--json", action="store_true", help="print JSON")
+
+
+def conventions_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--conventions", choices=sorted(CONVENTIONS), default="default",
+                   help="default (sup/inf of {} = 0, dead ends have no future), inf-empty-one (inf {} = 1) "
+                        "or stutter (a dead end loops on itself); see README")
+
+
+def solver_timeout_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--solver-timeout", type=seconds, metavar="SECONDS", help="time limit of one solver call (default: none)")
+
+
+def engine_options(p: argparse.ArgumentParser, help: str = "which engine computes (default: reference)",
+                   show_encoding: bool = True) -> None:
+    p.add_argument("--engine", choices=CLI_ENGINES, default="reference", help=help)
+    p.add_argument("--asp-encoding", choices=tuple(AspEncoding), default=AspEncoding.EXPLICIT,
+                   help="with --engine asp: the explicit or the factored encoding (scenarios only)"
+                   if show_encoding else argparse.SUPPRESS)
+
+
+def engine_and_json(p: argparse.ArgumentParser) -> None:
+    engine_options(p)
+    conventions_option(p)
+    solver_timeout_option(p)
+    json_option(p)

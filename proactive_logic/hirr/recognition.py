@@ -1,0 +1,113 @@
+"""Human intention recognition and reasoning (HIRR): Equation 1, Algorithms 1 and 3.
+
+Recognition (Algorithm 1)
+    For each goal g in G_H the planner finds the shortest human plan from s.
+    A goal that already holds in s is *fulfilled*: it has the empty plan and
+    is not an intention.  A goal the planner proved unsolvable is excluded.
+    The intention is the unique goal with the shortest plan among the rest;
+    with a tie, or none left, there is no intention.
+Proposal
+    The first action of the intended plan.  If the robot may do that action
+    (it is listed in ``agents.robot``) it takes it over; otherwise it becomes a
+    communication ``tell(action)``: the robot tells the human what to do next
+    — when that action reaches the goal, "you are ready to ... for <goal>".
+    Either way the proposal's result is the human action's effect on s.
+HIRR-Opp (Algorithm 3)
+    Des is modified for this one opportunity: ``Des'(s) = decrease(Des(s))``
+    and ``Des'(a(s)) = increase(Des(a(s)))`` by the scenario's
+    :class:`DesChange`; the opportunity is ``<a, s, Opp_0, 0, d>`` with
+    ``d = min(1 - Des'(s), Bnf'(a, s))``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+
+from ..model.des_change import DesChange
+from ..model.opportunity import Opportunity
+from ..errors import ModelError
+from ..exact import ONE
+from ..model.system import Atoms, Goal
+from .planner import Planner, PlanResult, PlanStatus
+from ..model.atoms import split_atom
+from ..vocabulary import Source
+from ..scenario.pddl import PddlModel
+
+@dataclass(frozen=True)
+class Recognition:
+    """The outcome of Algorithm 1 at one state."""
+
+    plans: tuple[PlanResult, ...]
+    intention: str | None
+    plan: tuple[str, ...]
+
+    @property
+    def plan_lengths(self) -> dict[str, int | None]:
+        return {p.goal: p.length for p in self.plans}
+
+    @property
+    def next_action(self) -> str | None:
+        return self.plan[0] if self.plan else None
+
+
+def recognize(planner: Planner, goals: tuple[Goal, ...], state: Atoms) -> Recognition:
+    plans = tuple(planner.shortest_plan(state, g) for g in goals)
+    open_plans = [p for p in plans if p.status is PlanStatus.SOLVED]
+    if not open_plans:
+        return Recognition(plans, None, ())
+    shortest = min(p.length for p in open_plans)
+    best = [p for p in open_plans if p.length == shortest]
+    if len(best) != 1:
+        return Recognition(plans, None, ())
+    return Recognition(plans, best[0].goal, best[0].plan)
+
+
+@dataclass(frozen=True)
+class Proposal:
+    """What HIRR proposes: the robot does the human's next action, or tells it."""
+
+    goal: str
+    human_action: str
+    robot_action: str
+    communication: bool
+    reaches_goal: bool
+    result: Atoms
+
+    def activity(self) -> str:
+        words = _words(self.human_action)
+        if not self.communication:
+            return f"{words} now"
+        if self.reaches_goal:
+            return f"tell the human they are ready to {words} for {self.goal.replace('_', ' ')}"
+        return f"tell the human to {words}"
+
+
+def _words(action: str) -> str:
+    name, args = split_atom(action)
+    return " ".join([name, *args]).replace("_", " ")
+
+
+def propose(pddl: PddlModel, robot_actions: tuple[str, ...], goals: tuple[Goal, ...], state: Atoms,
+            recognition: Recognition) -> Proposal | None:
+    if recognition.intention is None:
+        return None
+    action = recognition.next_action
+    assert action is not None
+    name, args = split_atom(action)
+    ground = next((g for g in pddl.ground(name) if g.args == args), None)
+    if ground is None or not ground.applicable(state):
+        raise ModelError("hirr", f"the planner's action {action} is not applicable in the state it was planned from")
+    result = ground.apply(state)
+    goal = next(g for g in goals if g.name == recognition.intention)
+    communication = name not in robot_actions
+    robot_action = f"tell({action})" if communication else action
+    return Proposal(goal.name, action, robot_action, communication, goal.satisfied(result), result)
+
+
+def hirr_opportunity(proposal: Proposal, state: Atoms, des_now: Fraction, des_result: Fraction,
+                     change: DesChange) -> Opportunity:
+    """Algorithm 3: the proposal as ``Opp_0`` under the temporarily modified Des."""
+    benefit = change.increase(des_result)
+    degree = min(ONE - change.decrease(des_now), benefit)
+    return Opportunity(0, proposal.robot_action, state, 0, degree, benefit, source=Source.HIRR)

@@ -1,0 +1,88 @@
+"""Opportunities, the evaluation of a pool, Eq and the choice: defined once.
+
+Every engine and the pipeline build a pool of :class:`Opportunity` values and
+call :func:`evaluation_from_pool`; nothing else computes ``Eq`` or the
+choice.  Ties are broken by :meth:`Opportunity.sort_key` (see
+:mod:`proactive_logic.model.conventions`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Iterable
+
+from ..exact import ONE
+from ..vocabulary import Source
+from .system import ActionName, StateKey
+
+
+@dataclass(frozen=True, order=False)
+class Opportunity:
+    """<alpha, s, Opp_kind, k, degree>, with the benefit used to break ties.
+
+    ``benefit`` is the benefit term of the type's formula: ``Bnf(a,s)`` for
+    type 0, ``max``/``min`` of ``Bnf(a,s')`` over ``F^k(s)`` for types 1, 3 /
+    2, 4, and ``Bnf(a,s,k)`` for types 5 and 6.
+    """
+
+    kind: int
+    action: ActionName
+    state: StateKey
+    k: int
+    degree: Fraction
+    benefit: Fraction
+    source: Source = Source.EQM
+
+    @property
+    def acts_in(self) -> int:
+        """When the robot acts: now (0) for types 0, 5 and 6 -- ``Bnf(a, s, k)``
+        is the benefit of acting *now*, seen k steps later --, in k steps for
+        types 1 to 4, whose benefit is that of acting in a state of ``F^k(s)``."""
+        return self.k if 1 <= self.kind <= 4 else 0
+
+    def sort_key(self) -> tuple:
+        """Best first: degree, then type, benefit, k, action name (see conventions)."""
+        return (-self.degree, self.kind, -self.benefit, self.k, self.action, self.source)
+
+
+def best_first(pool: Iterable[Opportunity]) -> list[Opportunity]:
+    """The inferred opportunities of a pool (degree > 0), best first."""
+    return sorted((o for o in pool if o.degree > 0), key=Opportunity.sort_key)
+
+
+def choose(pool: Iterable[Opportunity]) -> Opportunity | None:
+    """The deterministic ``choose()``: the best inferred opportunity, or ``None``."""
+    return evaluation_from_pool(None, 0, pool).chosen
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """A pool evaluated at one state: Eq, the inferred opportunities (best
+    first), the argmax set of Algorithm 2 and the chosen opportunity.
+
+    For EqM's own pool ``eq`` is Eq(s, K); for a mode's pooled opportunities
+    (HIRR's and EqM's) it is 1 minus the highest degree of that pool.
+    """
+
+    state: StateKey
+    lookahead: int
+    eq: Fraction
+    opportunities: tuple[Opportunity, ...]
+    argmax: tuple[Opportunity, ...]
+    chosen: Opportunity | None
+
+
+def evaluation_from_pool(state: StateKey, lookahead: int, pool: Iterable[Opportunity]) -> Evaluation:
+    """The one definition of ``Eq(s, K) = 1 - max`` degree (1 when nothing is
+    inferred) and of the choice (the best inferred opportunity)."""
+    inferred = best_first(pool)
+    top = inferred[0].degree if inferred else Fraction(0)
+    return Evaluation(
+        state=state,
+        lookahead=lookahead,
+        eq=ONE - top,
+        opportunities=tuple(inferred),
+        argmax=tuple(o for o in inferred if o.degree == top),
+        chosen=inferred[0] if inferred else None,
+    )

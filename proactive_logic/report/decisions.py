@@ -1,0 +1,105 @@
+"""What the commands print: the JSON contracts and the readable tables."""
+
+from __future__ import annotations
+
+
+from ..model.opportunity import Evaluation, Opportunity
+from ..pipeline.decision import Decision
+from ..exact import format_decimal, format_degree
+from ..scenario.loading import Loaded
+from ..model.system import DynamicSystem
+from ..pipeline.activity import activity, decision_activity, grouped_lines
+from ..verify.reproduce import Cell
+from .table import render
+
+
+def opportunity_json(o: Opportunity, with_source: bool = False) -> dict:
+    body = {"type": o.kind, "action": o.action, "k": o.k, "degree": format_degree(o.degree)}
+    return {"source": o.source, **body} if with_source else body
+
+
+def evaluation_json(system: DynamicSystem, ev: Evaluation, engine: str) -> dict:
+    return {
+        "state": system.label(ev.state),
+        "lookahead": ev.lookahead,
+        "horizon": ev.lookahead,  # the old spelling of "lookahead", kept for readers of earlier output
+        "engine": engine,
+        "eq": format_degree(ev.eq),
+        "opportunities": [opportunity_json(o) for o in ev.opportunities],
+        "chosen": opportunity_json(ev.chosen) if ev.chosen else None,
+    }
+
+
+def intention_json(decision: Decision) -> dict | None:
+    rec = decision.recognition
+    if rec is None or rec.intention is None:
+        return None
+    return {"goal": rec.intention, "plan": list(rec.plan), "plan_lengths": rec.plan_lengths}
+
+
+def step_json(system: DynamicSystem, label: str, decision: Decision) -> dict:
+    chosen = None
+    if decision.chosen is not None:
+        chosen = {**opportunity_json(decision.chosen, True), "activity": decision_activity(system, decision, decision.chosen)}
+    return {
+        "label": label,
+        "atoms": sorted(system.atoms(decision.state)),
+        "des": format_degree(system.des(decision.state)),
+        "eq": format_degree(decision.eq),
+        "intention": intention_json(decision),
+        "opportunities": [opportunity_json(o, True) for o in decision.opportunities],
+        "chosen": chosen,
+    }
+
+
+# -- readable ----------------------------------------------------------------------
+def decision_table(loaded: Loaded, decisions: list[tuple[str, Decision]]) -> str:
+    """The paper's tables: state, intention, opportunities by source, activity chosen."""
+    system = loaded.system
+    mode = decisions[0][1].mode if decisions else "eqm"
+    headers = ["state", "Des"]
+    if mode != "hirr":
+        headers.append("Eq")
+    if mode != "eqm":
+        headers += ["intention", "HIRR"]
+    if mode != "hirr":
+        headers.append("EqM")
+    headers.append("activity chosen")
+    rows = []
+    for label, d in decisions:
+        row = [label, format_decimal(system.des(d.state))]
+        if mode != "hirr":
+            row.append(format_decimal(d.eq))
+        if mode != "eqm":
+            rec = d.recognition
+            row.append(rec.intention if rec and rec.intention else "?")
+            hirr = [o for o in d.opportunities if o.source == "hirr"]
+            row.append("\n".join(f"Opp_0({o.action}, s, 0) = {format_decimal(o.degree)}" for o in hirr) or "-")
+        if mode != "hirr":
+            eqm = tuple(o for o in d.opportunities if o.source == "eqm")
+            row.append("\n".join(grouped_lines(system, eqm)) or "-")
+        row.append(decision_activity(system, d, d.chosen) if d.chosen else "-")
+        rows.append(row)
+    return render(headers, rows)
+
+
+def evaluation_table(loaded: Loaded, evaluations: list[tuple[str, Evaluation]]) -> str:
+    system = loaded.system
+    rows = []
+    for label, ev in evaluations:
+        chosen = activity(system, ev.chosen) if ev.chosen else "-"
+        rows.append(
+            [
+                label,
+                format_decimal(system.des(ev.state)),
+                format_decimal(ev.eq),
+                "\n".join(grouped_lines(system, ev.opportunities)) or "-",
+                chosen,
+            ]
+        )
+    return render(["state", "Des", "Eq", "opportunities inferred", "activity chosen"], rows)
+
+
+def reproduction_table(cells: list[Cell]) -> str:
+    rows = [[c.table, c.row, c.column, c.paper, c.computed, "match" if c.match else "MISMATCH"] for c in cells]
+    return render(["table", "row", "column", "paper", "computed", ""], rows)

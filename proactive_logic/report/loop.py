@@ -1,0 +1,147 @@
+"""What ``proactive check`` prints: verdict lines, the counterexample table, and the same as JSON.
+
+The JSON of a counterexample is the trace file (``--trace-out``), format
+``proactive-logic/trace@1``; ``proactive graph --trace`` draws it.
+"""
+
+from __future__ import annotations
+
+from ..model.opportunity import Opportunity
+from ..exact import format_decimal, format_degree
+from ..model.system import DynamicSystem
+from ..model.atoms import family
+from .table import render
+from ..loop.check import Verdict
+from ..loop.replay import Counterexample
+from ..loop.trace import TRACE_FORMAT
+
+
+
+def state_name(system: DynamicSystem, state) -> str:
+    """A named state's name; an unnamed scenario state is ``-`` (its atoms are in the JSON)."""
+    name_of = getattr(system, "name_of", None)
+    if name_of is None:
+        return system.label(state)
+    return name_of(state) or "-"
+
+
+def scope(v: Verdict) -> str:
+    until = f"H = {v.length}" if v.bounded else f"to the end of the free-run (H = {v.length})"
+    return (f"{v.traces} trace(s), {v.states} state(s) ({v.decision_states} where the policy decides), {until}; "
+            f"checked by {'clingo' if v.checker == 'asp' else 'the explicit checker'} in {v.seconds:.2f} s")
+
+
+def verdict_line(v: Verdict, start: str) -> str:
+    head = f"{v.word}: {v.formula}"
+    where = f"policy {v.policy}, K = {v.lookahead}, from {start}"
+    tail = "" if v.holds else "; counterexample replayed by the reference simulator"
+    return f"{head}\n  {where}: {scope(v)}{tail}"
+
+
+def _choice(o: Opportunity | None) -> str:
+    if o is None:
+        return "-"
+    if o.source == "hirr":
+        return f"HIRR Opp_0, degree {format_decimal(o.degree)}"
+    return f"Opp_{o.kind}, k = {o.k}, degree {format_decimal(o.degree)}"
+
+
+def counterexample_table(system: DynamicSystem, cx: Counterexample) -> str:
+    """Step, state, what the free-run changed, Des, Eq, (the intention), what the robot
+    chose, why and what it changed, and which parts of the formula decide where."""
+    rows = []
+    reasons: dict[int, list[str]] = {}
+    for r in cx.reasons:
+        reasons.setdefault(r.position, []).append(r.text())
+    clock = getattr(getattr(system, "scenario", None), "clock", None)
+    hidden = (lambda a: family(a) == clock.atom) if clock is not None else (lambda a: False)
+
+    def diff(added, removed) -> list[str]:
+        return [f"+{a}" for a in sorted(added) if not hidden(a)] + [f"-{a}" for a in sorted(removed) if not hidden(a)]
+
+    for step in cx.steps:
+        turn = step.turn
+        robot = [turn.activity]
+        if turn.chosen is not None:
+            robot.append(f"[{turn.chosen.action}: {_choice(turn.chosen)}]")
+        if step.heeded is False:
+            robot.append("not heeded")
+        robot.extend(diff(step.robot_added, step.robot_removed))
+        obs = step.observation
+        row = [str(step.position), state_name(system, step.state),
+               "\n".join(diff(step.added, step.removed)) or ("(start)" if step.position == 0 else "-"),
+               format_decimal(obs.des), format_decimal(obs.eq)]
+        if cx.intentions:
+            row.append(obs.intends or "none")
+        rows.append(row + ["\n".join(robot), "\n".join(reasons.get(step.position, []))])
+    headers = ["step", "state", "free-run changed", "Des", "Eq"] + (["intention"] if cx.intentions else []) + \
+              ["robot: choice, why, effect", "formula"]
+    return f"{render(headers, rows)}\nthe trace ends at step {len(cx.steps) - 1} ({cx.ends_by})"
+
+
+def opportunity_json(o: Opportunity | None) -> dict | None:
+    if o is None:
+        return None
+    return {"source": o.source, "type": o.kind, "action": o.action, "k": o.k, "degree": format_degree(o.degree),
+            "benefit": format_degree(o.benefit), "acts_in": o.acts_in}
+
+
+def trace_json(system: DynamicSystem, v: Verdict, source: str, start: str) -> dict:
+    cx = v.counterexample
+    assert cx is not None
+    steps = []
+    for step in cx.steps:
+        obs = step.observation
+        steps.append({
+            "step": step.position,
+            "state": system.label(step.state),
+            "name": getattr(system, "name_of", lambda s: None)(step.state),
+            "atoms": sorted(system.atoms(step.state)),
+            "added": sorted(step.added),
+            "removed": sorted(step.removed),
+            "robot_added": sorted(step.robot_added),
+            "robot_removed": sorted(step.robot_removed),
+            "des": format_degree(obs.des),
+            "eq": format_degree(obs.eq),
+            "intends": obs.intends,
+            "chosen": opportunity_json(step.turn.chosen),
+            "activity": step.turn.activity,
+            "enacted": step.turn.enacted,
+            "heeded": step.heeded,
+            "outcome": system.label(step.outcome),
+            "outcome_name": getattr(system, "name_of", lambda s: None)(step.outcome),
+            "outcome_atoms": sorted(system.atoms(step.outcome)),
+        })
+    return {
+        "format": TRACE_FORMAT,
+        "source": source,
+        "start": start,
+        "policy": v.policy,
+        "lookahead": v.lookahead,
+        "length": v.length,
+        "horizon": v.length,  # the old spelling of "length", kept for readers of earlier output
+        "formula": str(v.formula),
+        "ends_by": cx.ends_by,
+        "intentions_recognized": cx.intentions,
+        "steps": steps,
+        "reasons": [{"step": r.position, "formula": str(r.formula), "value": r.value, "note": r.note or None}
+                    for r in cx.reasons],
+    }
+
+
+def verdict_json(system: DynamicSystem, v: Verdict, source: str, start: str) -> dict:
+    return {
+        "formula": str(v.formula),
+        "policy": v.policy,
+        "lookahead": v.lookahead,
+        "length": v.length,
+        "horizon": v.length,  # the old spelling of "length", kept for readers of earlier output
+        "to_end_of_free_run": not v.bounded,
+        "checker": v.checker,
+        "verdict": v.word,
+        "traces": v.traces,
+        "states": v.states,
+        "decision_states": v.decision_states,
+        "seconds": round(v.seconds, 3),
+        "counterexample": None if v.holds else trace_json(system, v, source, start),
+    }

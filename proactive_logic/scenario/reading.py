@@ -1,0 +1,77 @@
+"""Opening ``scenario.toml``: TOML parsed, ``extends`` chains merged (paths
+made relative to the file that names them), then built section by section
+(:mod:`.sections`).  :func:`read_scenario` is the entry point."""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+from ..errors import InputError, ModelError
+from ..io.files import read_text
+from .sections import build
+from .spec import MERGED_BY_NAME, SCENARIO_FILE, Scenario
+
+
+def read_scenario(path: Path | str) -> Scenario:
+    """Read a scenario directory (or its ``scenario.toml``)."""
+    path = Path(path)
+    file = path / SCENARIO_FILE if path.is_dir() else path
+    data = _load_toml(file, ())
+    try:
+        return build(data, file)
+    except ModelError as error:
+        raise InputError.from_model(str(file), error) from None
+
+
+def _load_toml(file: Path, chain: tuple[Path, ...]) -> dict:
+    """The file's TOML, merged over the scenario it ``extends`` (if any).
+
+    Merging: tables merge key by key; ``[[free_run]]`` rules and
+    ``[[desirability.rule]]`` rules replace the parent's rule of the same
+    ``name`` (others are appended), ``[[runs]]`` likewise by ``label``; any
+    other value replaces the parent's.  ``domain`` and ``problem`` stay
+    relative to the file that names them.
+    """
+    text = read_text(file)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise InputError(str(file), None, f"malformed TOML: {error}") from None
+    for key in ("domain", "problem"):
+        if isinstance(data.get(key), str):
+            data[key] = str(file.parent / data[key])
+    parent_name = data.pop("extends", None)
+    if parent_name is None:
+        return data
+    if not isinstance(parent_name, str):
+        raise InputError(str(file), "extends", "expected the path of a scenario file")
+    parent = (file.parent / parent_name).resolve()
+    if parent.is_dir():
+        parent = parent / SCENARIO_FILE
+    if parent in chain or parent == file.resolve():
+        raise InputError(str(file), "extends", "scenarios extend each other in a cycle")
+    return _merge(_load_toml(parent, (*chain, file.resolve())), data, "")
+
+
+def _merge(base: dict, over: dict, path: str) -> dict:
+    out = dict(base)
+    for key, value in over.items():
+        here = f"{path}.{key}" if path else key
+        old = out.get(key)
+        by = MERGED_BY_NAME.get(here) or ("name" if here == "desirability.rule" else None)
+        if by and isinstance(old, list) and isinstance(value, list):
+            merged = list(old)
+            for item in value:
+                name = item.get(by) if isinstance(item, dict) else None
+                index = next((i for i, o in enumerate(merged) if isinstance(o, dict) and name is not None and o.get(by) == name), None)
+                if index is None:
+                    merged.append(item)
+                else:
+                    merged[index] = item
+            out[key] = merged
+        elif isinstance(old, dict) and isinstance(value, dict):
+            out[key] = _merge(old, value, here)
+        else:
+            out[key] = value
+    return out

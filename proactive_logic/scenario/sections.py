@@ -1,0 +1,318 @@
+"""Reading ``scenario.toml`` section by section into a
+:class:`~proactive_logic.scenario.spec.Scenario` (the format:
+``docs/scenario-format.md``).  Every atom is checked against the PDDL
+predicates and objects and every name against what it names."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from ..io.files import as_written, old_spelling
+from ..model.atoms import Condition, Effect, Pattern, parse_literal, split_atom
+from ..model.des_change import DesChange
+from ..errors import ModelError
+from ..model.system import Atoms, Goal, Literal
+from ..vocabulary import Mode, words
+from .pddl import PddlModel
+from .reader import Reader
+from .spec import (
+    COMBINE_MODES, FORMAT, Clock, Desirability, DesRule, FreeRunRule, ObservedRun, Scenario, SchemeSpec
+)
+
+
+class _Atoms:
+    """Checks the atoms, conditions and effects the sections write against the PDDL and the clock."""
+
+    def __init__(self, r: Reader, pddl: PddlModel, clock: Clock | None) -> None:
+        self.r, self.pddl, self.clock = r, pddl, clock
+
+    def check_atom(self, pattern: Pattern, place: str, variables_ok: bool) -> None:
+        text = str(pattern)
+        if self.clock is not None and pattern.predicate == self.clock.atom:
+            if len(pattern.args) != 1 or not pattern.args[0].lstrip("-").isdigit():
+                raise self.r.fail(place, f"the self.clock atom is {self.clock.atom}(t) with a whole number t, got {text}")
+            return
+        problem = self.pddl.check_atom(text, variables_ok=variables_ok)
+        if problem:
+            raise self.r.fail(place, problem)
+
+    def condition(self, items: Any, place: str) -> Condition:
+        cond = Condition.parse(items, place)
+        for i, item in enumerate(items if isinstance(items, list) else [items]):
+            self.check_atom(parse_literal(item, f"{place}[{i}]").pattern, f"{place}[{i}]", True)
+        return cond
+
+    def effect(self, items: Any, place: str, bound: frozenset[str]) -> Effect:
+        eff = Effect.parse(items, place, bound)
+        for i, item in enumerate(items if isinstance(items, list) else [items]):
+            pattern = parse_literal(item, f"{place}[{i}]").pattern
+            if self.clock is not None and pattern.predicate == self.clock.atom:
+                raise self.r.fail(f"{place}[{i}]", f"effects may not change the self.clock atom {self.clock.atom}")
+            self.check_atom(pattern, f"{place}[{i}]", True)
+        return eff
+
+
+def build(data: dict, file: Path) -> Scenario:
+    r = Reader(str(file))
+    lookahead_key = as_written(data, "lookahead") if isinstance(data, dict) else "lookahead"
+    top = r.table(
+        old_spelling(data, "lookahead", "", r.fail),
+        "",
+        {"format", "name", "domain", "problem", "lookahead", "agents", "clock", "free_run", "desirability",
+         "schemes", "goals", "states", "runs", "hirr", "loop", "extends"},
+        {"format", "domain", "problem", "lookahead", "agents", "desirability", "schemes", "goals", "states", "runs"},
+    )
+    if top["format"] != FORMAT:
+        raise r.fail("format", f"expected {FORMAT!r}, got {top['format']!r}")
+    directory = file.parent
+    # _load_toml has made both paths relative to the file that names them
+    pddl = PddlModel(Path(r.string(top["domain"], "domain")), Path(r.string(top["problem"], "problem")))
+    lookahead = r.integer(top["lookahead"], lookahead_key, minimum=0)
+    human, robot = _agents(r, top, pddl)
+    clock = _clock(r, top, pddl)
+    atoms = _Atoms(r, pddl, clock)
+    schemes = _schemes(r, top, pddl, robot, atoms)
+    desirability = _desirability(r, top, atoms)
+    states, initial = _states(r, top, pddl, clock, atoms)
+    for name in desirability.table:
+        if name not in states:
+            raise r.fail(f"desirability.table.{name}", f"unknown state {name!r}")
+    return Scenario(
+        name=r.string(top.get("name", directory.name), "name"),
+        file=str(file),
+        directory=directory,
+        pddl=pddl,
+        lookahead=lookahead,
+        human_actions=human,
+        robot_actions=robot,
+        clock=clock,
+        free_run=_free_run(r, top, clock, atoms),
+        desirability=desirability,
+        schemes=schemes,
+        goals=_goals(r, top, atoms),
+        states=states,
+        runs=_runs(r, top, states),
+        des_change=_des_change(r, top),
+        ignorable=_ignorable(r, top, schemes),
+        initial=initial,
+    )
+
+
+def _agents(r: Reader, top: dict, pddl: PddlModel) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    agents = r.table(top["agents"], "agents", {"human", "robot"}, {"human", "robot"})
+    human = tuple(r.strings(agents["human"], "agents.human"))
+    robot = tuple(r.strings(agents["robot"], "agents.robot"))
+    for who, names in (("human", human), ("robot", robot)):
+        for i, name in enumerate(names):
+            if name not in pddl.actions:
+                raise r.fail(f"agents.{who}[{i}]", f"unknown PDDL action {name!r} (the domain has {', '.join(sorted(pddl.actions))})")
+    return human, robot
+
+
+def _clock(r: Reader, top: dict, pddl: PddlModel) -> Clock | None:
+    clock = None
+    if "clock" in top:
+        c = r.table(top["clock"], "clock", {"atom", "start", "end"}, {"atom", "end"})
+        atom = r.string(c["atom"], "clock.atom")
+        if atom in pddl.predicates:
+            raise r.fail("clock.atom", f"{atom!r} is a PDDL predicate; the clock needs a name of its own")
+        start = r.integer(c.get("start", 0), "clock.start")
+        end = r.integer(c["end"], "clock.end")
+        if end < start:
+            raise r.fail("clock.end", f"must be >= clock.start ({start}), got {end}")
+        clock = Clock(atom, start, end)
+    return clock
+
+
+def _free_run(r: Reader, top: dict, clock: Clock | None, atoms: _Atoms) -> tuple[FreeRunRule, ...]:
+    rules = []
+    for i, raw in enumerate(r.tables(top.get("free_run", []), "free_run")):
+        place = f"free_run[{i}]"
+        rule = r.table(raw, place, {"name", "at", "if", "then"}, {"then"})
+        name = r.string(rule.get("name", f"rule{i}"), f"{place}.name")
+        at = None
+        if "at" in rule:
+            if clock is None:
+                raise r.fail(f"{place}.at", "time-indexed rules need a [clock]")
+            times = rule["at"] if isinstance(rule["at"], list) else [rule["at"]]
+            at = frozenset(r.integer(t, f"{place}.at") for t in times)
+            for t in at:
+                if not clock.start <= t < clock.end:
+                    raise r.fail(f"{place}.at", f"time {t} is outside the clock's steps {clock.start}..{clock.end - 1}")
+        cond = atoms.condition(rule.get("if", []), f"{place}.if")
+        branches = rule["then"]
+        if not isinstance(branches, list) or not branches or not all(isinstance(b, list) for b in branches):
+            raise r.fail(f"{place}.then", "expected a non-empty list of branches, each a list of literals")
+        effects = tuple(atoms.effect(b, f"{place}.then[{j}]", cond.variables) for j, b in enumerate(branches))
+        rules.append(FreeRunRule(name, at, cond, effects))
+    return tuple(rules)
+
+
+def _desirability(r: Reader, top: dict, atoms: _Atoms) -> Desirability:
+    des = r.table(top["desirability"], "desirability", {"combine", "default", "rule", "table"})
+    combine = r.string(des.get("combine", "min"), "desirability.combine")
+    if combine not in COMBINE_MODES:
+        raise r.fail("desirability.combine", f"expected one of {', '.join(COMBINE_MODES)}, got {combine!r}")
+    default = r.degree(des.get("default", "1"), "desirability.default")
+    des_rules = []
+    for i, raw in enumerate(r.tables(des.get("rule", []), "desirability.rule")):
+        place = f"desirability.rule[{i}]"
+        rule = r.table(raw, place, {"name", "if", "des"}, {"if", "des"})
+        des_rules.append(
+            DesRule(
+                r.string(rule.get("name", f"rule{i}"), f"{place}.name"),
+                atoms.condition(rule["if"], f"{place}.if"),
+                r.degree(rule["des"], f"{place}.des"),
+            )
+        )
+    raw_table = r.table(des.get("table", {}), "desirability.table", set(des.get("table", {})))
+    table = {name: r.degree(v, f"desirability.table.{name}") for name, v in raw_table.items()}
+    return Desirability(combine, default, tuple(des_rules), table)
+
+
+def _schemes(r: Reader, top: dict, pddl: PddlModel, robot: tuple[str, ...], atoms: _Atoms) -> tuple[SchemeSpec, ...]:
+    schemes = []
+    for name, raw in r.table(top["schemes"], "schemes", set(top["schemes"])).items():
+        place = f"schemes.{name}"
+        spec = r.table(raw, place, {"action", "outcomes", "describe"}, {"action"})
+        action = r.string(spec["action"], f"{place}.action")
+        if action not in pddl.actions:
+            raise r.fail(f"{place}.action", f"unknown PDDL action {action!r}")
+        if action not in robot:
+            raise r.fail(f"{place}.action", f"{action!r} is not a robot action (see agents.robot)")
+        params = frozenset("?" + p.name for p in pddl.actions[action].parameters)
+        outcomes = None
+        if "outcomes" in spec:
+            raw_out = spec["outcomes"]
+            if not isinstance(raw_out, list) or not raw_out or not all(isinstance(o, list) for o in raw_out):
+                raise r.fail(f"{place}.outcomes", "expected a non-empty list of outcomes, each a list of literals")
+            outcomes = tuple(atoms.effect(o, f"{place}.outcomes[{j}]", params) for j, o in enumerate(raw_out))
+        describe = r.string(spec.get("describe", name), f"{place}.describe")
+        schemes.append(SchemeSpec(name, action, outcomes, describe))
+    if not schemes:
+        raise r.fail("schemes", "there must be at least one action scheme")
+    return tuple(schemes)
+
+
+def _goals(r: Reader, top: dict, atoms: _Atoms) -> tuple[Goal, ...]:
+    goals = []
+    for name, raw in r.table(top["goals"], "goals", set(top["goals"])).items():
+        place = f"goals.{name}"
+        literals = []
+        for i, text in enumerate(r.strings(raw, place)):
+            lit = parse_literal(text, f"{place}[{i}]")
+            if lit.pattern.variables:
+                raise r.fail(f"{place}[{i}]", "goal literals must be ground")
+            atoms.check_atom(lit.pattern, f"{place}[{i}]", False)
+            literals.append(Literal(str(lit.pattern), lit.positive))
+        if not literals:
+            raise r.fail(place, "a goal needs at least one literal")
+        goals.append(Goal(name, tuple(literals)))
+    return tuple(goals)
+
+
+def _states(r: Reader, top: dict, pddl: PddlModel, clock: Clock | None, atom_check: _Atoms) -> tuple[dict[str, Atoms], str | None]:
+    states: dict[str, Atoms] = {}
+    initial = None
+    raw_states = r.table(top["states"], "states", set(top["states"]))
+    pending = dict(raw_states)
+    while pending:
+        progressed = False
+        for name, raw in list(pending.items()):
+            place = f"states.{name}"
+            spec = r.table(raw, place, {"init", "atoms", "base", "add", "remove"})
+            kinds = [k for k in ("init", "atoms", "base") if k in spec]
+            if len(kinds) != 1:
+                raise r.fail(place, "give exactly one of init = true, atoms = [...], base = \"state\"")
+            if "base" in spec:
+                base = r.string(spec["base"], f"{place}.base")
+                if base not in raw_states:
+                    raise r.fail(f"{place}.base", f"unknown state {base!r}")
+                if base not in states:
+                    continue
+                atoms = set(states[base])
+            elif "atoms" in spec:
+                atoms = set(r.strings(spec["atoms"], f"{place}.atoms"))
+            else:
+                if spec["init"] is not True:
+                    raise r.fail(f"{place}.init", "expected true")
+                initial = name
+                atoms = set(pddl.initial_atoms)
+                if clock is not None:
+                    atoms.add(clock.atom_at(clock.start))
+            for key, positive in (("remove", False), ("add", True)):
+                for i, text in enumerate(r.strings(spec.get(key, []), f"{place}.{key}")):
+                    (atoms.add if positive else atoms.discard)(text.strip())
+            for atom in sorted(atoms):
+                lit = parse_literal(atom, place)
+                if not lit.positive or lit.pattern.variables:
+                    raise r.fail(place, f"state atoms must be ground and positive, got {atom!r}")
+                atom_check.check_atom(lit.pattern, place, False)
+            if clock is not None:
+                times = [a for a in atoms if split_atom(a)[0] == clock.atom]
+                if len(times) != 1:
+                    raise r.fail(place, f"a state needs exactly one clock atom {clock.atom}(t), found {len(times)}")
+                t = int(split_atom(times[0])[1][0])
+                if not clock.start <= t <= clock.end:
+                    raise r.fail(place, f"time {t} is outside the clock {clock.start}..{clock.end}")
+            states[name] = frozenset(str(parse_literal(a, place).pattern) for a in atoms)
+            del pending[name]
+            progressed = True
+        if not progressed:
+            raise r.fail(f"states.{sorted(pending)[0]}", "the base states form a cycle")
+    seen: dict[Atoms, str] = {}
+    for name, atoms in states.items():
+        if atoms in seen:
+            raise r.fail(f"states.{name}", f"the same atoms as state {seen[atoms]!r}")
+        seen[atoms] = name
+    return states, initial
+
+
+def _runs(r: Reader, top: dict, states: dict[str, Atoms]) -> tuple[ObservedRun, ...]:
+    runs = []
+    raw_runs = top["runs"]
+    if not isinstance(raw_runs, list) or not raw_runs:
+        raise r.fail("runs", "expected at least one observed run ([[runs]])")
+    for i, raw in enumerate(raw_runs):
+        place = f"runs[{i}]"
+        run = r.table(raw, place, {"label", "states", "mode"}, {"label", "states"})
+        mode = None
+        if "mode" in run:
+            mode = r.string(run["mode"], f"{place}.mode")
+            if mode not in tuple(Mode):
+                raise r.fail(f"{place}.mode", f"expected one of {words(Mode)}, got {mode!r}")
+        names = r.strings(run["states"], f"{place}.states")
+        for j, name in enumerate(names):
+            if name not in states:
+                raise r.fail(f"{place}.states[{j}]", f"unknown state {name!r}")
+        if not names:
+            raise r.fail(f"{place}.states", "an observed run needs at least one state")
+        runs.append(ObservedRun(r.string(run["label"], f"{place}.label"), tuple(names), mode))
+    return tuple(runs)
+
+
+def _des_change(r: Reader, top: dict) -> DesChange:
+    des_change = DesChange()
+    if "hirr" in top:
+        h = r.table(top["hirr"], "hirr", {"des_change", "effect"})
+        try:
+            des_change = DesChange(
+                r.string(h.get("des_change", "clamp"), "hirr.des_change"), r.degree(h.get("effect", "1/2"), "hirr.effect")
+            )
+        except ModelError as error:
+            raise r.fail(error.place, error.problem) from None
+    return des_change
+
+
+def _ignorable(r: Reader, top: dict, schemes: tuple[SchemeSpec, ...]) -> tuple[str, ...]:
+    ignorable: list[str] = []
+    if "loop" in top:
+        loop = r.table(top["loop"], "loop", {"ignorable"})
+        known = [s.name for s in schemes] + ["tell"]
+        for i, name in enumerate(r.strings(loop.get("ignorable", []), "loop.ignorable")):
+            if name not in known:
+                raise r.fail(f"loop.ignorable[{i}]", f"unknown communication {name!r} (expected a scheme name or tell: "
+                                                     f"{', '.join(known)})")
+            ignorable.append(name)
+    return tuple(ignorable)

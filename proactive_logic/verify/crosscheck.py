@@ -1,0 +1,84 @@
+"""``proactive crosscheck``: every EqM value computed by every engine, compared.
+
+For every evaluated state: each ``Opp_i(a, s, k)`` of the pool (its degree),
+``Eq(s, K)`` and the chosen opportunity.  The first engine is the baseline; a
+mismatch is any quantity on which some engine differs from it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..engines.protocol import Engine, prepare
+from ..exact import format_degree
+from ..model.system import DynamicSystem
+
+
+@dataclass(frozen=True)
+class Mismatch:
+    state: str
+    action: str | None
+    kind: str  # "0".."6", "eq" or "chosen"
+    k: int | None
+    values: dict[str, str]
+
+    def to_json(self) -> dict:
+        return {"state": self.state, "action": self.action, "type": int(self.kind) if self.kind.isdigit() else self.kind,
+                "k": self.k, "values": self.values}
+
+
+@dataclass
+class Report:
+    engines: list[str]
+    states: int = 0
+    quantities: int = 0
+    mismatches: list[Mismatch] = field(default_factory=list)
+
+    @property
+    def values(self) -> int:
+        return self.quantities * len(self.engines)
+
+    def to_json(self) -> dict:
+        return {"engines": self.engines, "states": self.states, "quantities": self.quantities, "values": self.values,
+                "mismatches": [m.to_json() for m in self.mismatches]}
+
+
+def _chosen_text(ev) -> str:
+    c = ev.chosen
+    return "none" if c is None else f"Opp_{c.kind}({c.action}, k={c.k}) = {format_degree(c.degree)}"
+
+
+def crosscheck(system: DynamicSystem, engines: list[Engine], states: list, lookahead: int, progress=None) -> Report:
+    report = Report([e.name for e in engines])
+    if progress is not None:
+        progress.working_on("solving every state")
+    for engine in engines:
+        prepare(engine, states, lookahead)
+    for state in states:
+        if progress is not None:
+            progress.working_on(system.label(state))
+        label = system.label(state)
+        report.states += 1
+        tables = []
+        evaluations = []
+        for engine in engines:
+            tables.append({(o.kind, o.action, o.k): o.degree for o in engine.pool(state, lookahead)})
+            evaluations.append(engine.evaluate(state, lookahead))
+        keys = sorted(set().union(*tables), key=lambda t: (t[2], t[0], t[1]))
+        for key in keys:
+            report.quantities += 1
+            got = [t.get(key) for t in tables]
+            if any(g != got[0] for g in got):
+                kind, action, k = key
+                report.mismatches.append(Mismatch(label, action, str(kind), k, {
+                    e.name: ("missing" if g is None else format_degree(g)) for e, g in zip(engines, got)}))
+        report.quantities += 2
+        eqs = [ev.eq for ev in evaluations]
+        if any(q != eqs[0] for q in eqs):
+            report.mismatches.append(Mismatch(label, None, "eq", lookahead, {e.name: format_degree(q) for e, q in zip(engines, eqs)}))
+        chosen = [_chosen_text(ev) for ev in evaluations]
+        if any(c != chosen[0] for c in chosen):
+            report.mismatches.append(Mismatch(label, None, "chosen", None, dict(zip(report.engines, chosen))))
+        if progress is not None:
+            progress.advance()
+    return report

@@ -1,0 +1,252 @@
+"""The proof kernel (after knuckledragger's): ``prove(theorem, ...)`` returns a
+frozen :class:`Proof` or raises :class:`Refuted` with a countermodel.
+
+A theorem is proved in its scope when the negation of its property is
+unsatisfiable for z3 *and* for cvc5, given the same SMT-LIB query.  A
+countermodel (z3's) becomes an explicit system, is written as explicit-system
+JSON, and is replayed through the reference engine, which must show the same
+violation; one that does not replay is an error, never an answer.  ``unknown``
+from either solver raises :class:`Unknown` after writing the query to an
+``.smt2`` file.
+"""
+
+from __future__ import annotations
+
+import time
+from fractions import Fraction
+from dataclasses import dataclass
+from pathlib import Path
+from enum import StrEnum
+from typing import Callable
+
+import z3
+
+from ..model.conventions import Conventions
+from ..engines.reference import ReferenceEngine
+from ..errors import ProactiveError, SolverError
+from ..io.explicit_json import write_explicit_system
+from ..model.system import ExplicitSystem
+from ..engines.smt_encoding import SmtLibEncoder
+from ..vocabulary import Outcome
+from .symbolic import SymbolicSmtSystem
+
+ACTIONS = ("a", "b")
+
+
+class Context:
+    """What a theorem's property may use: the pool's terms at state 0 (``s``) of a symbolic system."""
+
+    def __init__(self, n: int, lookahead: int, conventions: Conventions) -> None:
+        self.n, self.lookahead, self.conventions = n, lookahead, conventions
+        self.system = SymbolicSmtSystem(n, ACTIONS)
+        self.encoder = SmtLibEncoder(self.system, conventions)
+        self.s = 0
+        self.actions = ACTIONS
+
+    def deg(self, kind: int, action: str, k: int) -> str:
+        return self.encoder.define(self.encoder.opportunity(kind, action, self.s, k)[0], "d")
+
+    def pool(self, lookahead: int) -> list[str]:
+        out = [self.deg(0, a, 0) for a in self.actions]
+        out += [self.deg(i, a, k) for k in range(1, lookahead + 1) for i in range(1, 7) for a in self.actions]
+        return out
+
+    def max_of(self, terms: list[str]) -> str:
+        best = "0.0"
+        for t in terms:
+            best = self.encoder.define(f"(ite (< {best} {t}) {t} {best})", "x")
+        return best
+
+    def eq(self, lookahead: int) -> str:
+        return f"(- 1.0 {self.max_of(self.pool(lookahead))})"
+
+    @property
+    def des_s(self) -> str:
+        return self.system.des(self.s)
+
+
+class Lookaheads(StrEnum):
+    """Which look-aheads a theorem is proved for, up to the bound."""
+
+    EACH = "each"    # every K <= bound
+    ZERO = "zero"    # K = 0 only
+    PAIRS = "pairs"  # K < bound (the property uses K + 1)
+
+
+@dataclass(frozen=True)
+class Theorem:
+    name: str
+    statement: str
+    conventions: Conventions
+    expected: Outcome  # proved or refuted
+    prop: Callable[[Context], str]
+    holds: Callable[[ReferenceEngine, str, int], bool]
+    assumption: Callable[[Context], str] | None = None
+    lookaheads: Lookaheads = Lookaheads.EACH
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class Proof:
+    theorem: str
+    scope: str
+    z3: str
+    cvc5: str
+    seconds: float
+
+
+class Refuted(ProactiveError):
+    def __init__(self, theorem: str, scope: str, system: ExplicitSystem, file: Path | None, seconds: float) -> None:
+        super().__init__(theorem)
+        self.theorem, self.scope, self.system, self.file, self.seconds = theorem, scope, system, file, seconds
+
+    def __str__(self) -> str:
+        return f"{self.theorem}: refuted ({self.scope}); counterexample {self.file}"
+
+
+class Unknown(ProactiveError):
+    def __init__(self, theorem: str, solver: str, reason: str, file: Path) -> None:
+        super().__init__(theorem)
+        self.theorem, self.solver, self.reason, self.file = theorem, solver, reason, file
+
+    def __str__(self) -> str:
+        return f"{self.theorem}: {self.solver} says unknown ({self.reason}); query in {self.file}"
+
+
+def query(theorem: Theorem, n: int, lookahead: int) -> tuple[str, Context]:
+    """The SMT-LIB query: the symbolic system, the definitions, the negated property."""
+    ctx = Context(n, lookahead, theorem.conventions)
+    prop = theorem.prop(ctx)
+    lines = ["(set-logic QF_LRA)", "(set-option :produce-models true)", *ctx.system.declarations(), *ctx.encoder.lines]
+    if theorem.assumption is not None:
+        lines.append(f"(assert {theorem.assumption(ctx)})")
+    lines.append(f"(assert (not {prop}))")
+    lines.append("(check-sat)")
+    return "\n".join(lines) + "\n", ctx
+
+
+def _cvc5(text: str, timeout: float | None) -> str:
+    import cvc5
+
+    tm = cvc5.TermManager()
+    solver = cvc5.Solver(tm)
+    if timeout is not None:
+        solver.setOption("tlimit-per", str(int(timeout * 1000)))
+    symbols = cvc5.SymbolManager(tm)
+    parser = cvc5.InputParser(solver, symbols)
+    parser.setStringInput(cvc5.InputLanguage.SMT_LIB_2_6, text, "query")
+    answer = ""
+    while True:
+        command = parser.nextCommand()
+        if command.isNull():
+            break
+        out = command.invoke(solver, symbols)
+        if out and out.strip():
+            answer = out.strip()
+    return answer
+
+
+def _z3(text: str, timeout: float | None) -> tuple[str, z3.ModelRef | None, str]:
+    solver = z3.Solver()
+    if timeout is not None:
+        solver.set("timeout", int(timeout * 1000))
+    solver.from_string(text)
+    verdict = solver.check()
+    if verdict == z3.unknown and solver.reason_unknown() in ("canceled", "interrupted from keyboard"):
+        raise KeyboardInterrupt  # z3 caught Ctrl-C itself: stop, as the user asked, not "unknown"
+    if verdict == z3.sat:
+        return "sat", solver.model(), ""
+    return str(verdict), None, solver.reason_unknown() if verdict == z3.unknown else ""
+
+
+def _value(model: z3.ModelRef) -> Callable[[str], object]:
+    """A countermodel's constants by name (a constant the model leaves free takes false / 0)."""
+    values: dict[str, object] = {}
+    for decl in model.decls():
+        if decl.arity() == 0:
+            v = model[decl]
+            if z3.is_rational_value(v):
+                values[decl.name()] = v.as_fraction()
+            elif z3.is_true(v) or z3.is_false(v):
+                values[decl.name()] = z3.is_true(v)
+
+    def value(name: str) -> object:
+        if name in values:
+            return values[name]
+        return Fraction(0) if name.startswith("des_") else False
+
+    return value
+
+
+def prove(theorem: Theorem, bound: int, max_lookahead: int, out_dir: Path, timeout: float | None = None) -> Proof:
+    """Prove ``theorem`` for every system of ``bound`` states (hence of at most that many) and
+    the lookaheads its ``lookaheads`` asks for up to ``max_lookahead``."""
+    start = time.perf_counter()
+    lookaheads = {Lookaheads.EACH: range(0, max_lookahead + 1), Lookaheads.ZERO: [0],
+                  Lookaheads.PAIRS: range(0, max_lookahead)}[theorem.lookaheads]
+    scope = f"N = {bound} states, K {'= 0' if theorem.lookaheads is Lookaheads.ZERO else '<= ' + str(max_lookahead)}, 2 actions"
+    answers = []
+    for lookahead in lookaheads:
+        text, ctx = query(theorem, bound, lookahead)
+        z3_answer, model, reason = _z3(text, timeout)
+        cvc5_answer = _cvc5(text, timeout)
+        if "unknown" in (z3_answer, cvc5_answer):
+            out_dir.mkdir(parents=True, exist_ok=True)
+            file = out_dir / f"{theorem.name}-K{lookahead}.smt2"
+            file.write_text(text)
+            solver = "z3" if z3_answer == "unknown" else "cvc5"
+            raise Unknown(theorem.name, solver, reason or "no reason given", file)
+        if z3_answer != cvc5_answer:
+            raise SolverError("prove", f"{theorem.name} at K = {lookahead}: z3 says {z3_answer}, cvc5 says {cvc5_answer}")
+        if z3_answer == "sat":
+            assert model is not None
+            system = ctx.system.explicit(_value(model), lookahead + (1 if theorem.lookaheads is Lookaheads.PAIRS else 0))
+            engine = ReferenceEngine(system, theorem.conventions)
+            if theorem.holds(engine, "x0", lookahead):
+                raise SolverError("prove", f"{theorem.name}: the countermodel does not replay in the reference engine (a bug)")
+            out_dir.mkdir(parents=True, exist_ok=True)
+            file = out_dir / f"{theorem.name}.json"
+            write_explicit_system(system, file)
+            raise Refuted(theorem.name, f"{scope}, at K = {lookahead}", system, file, time.perf_counter() - start)
+        answers.append(z3_answer)
+    return Proof(theorem.name, scope, "unsat" if answers else "-", "unsat" if answers else "-", time.perf_counter() - start)
+
+
+@dataclass(frozen=True)
+class ProofRecord:
+    """One theorem's outcome, as ``proactive prove`` reports it: proved, refuted
+    (with the counterexample file) or unknown (with the query file)."""
+
+    theorem: Theorem
+    outcome: Outcome
+    scope: str
+    z3: str
+    cvc5: str
+    seconds: float
+    file: str | None = None
+
+    @property
+    def as_expected(self) -> bool:
+        return self.outcome == self.theorem.expected
+
+    def to_json(self) -> dict:
+        t = self.theorem
+        return {"theorem": t.name, "statement": t.statement, "conventions": t.conventions.name, "scope": self.scope,
+                "z3": self.z3, "cvc5": self.cvc5, "outcome": self.outcome, "expected": t.expected,
+                "as_expected": self.as_expected, "seconds": round(self.seconds, 3),
+                "counterexample": self.file if self.outcome is Outcome.REFUTED else None,
+                "query": self.file if self.outcome is Outcome.UNKNOWN else None, "note": t.note}
+
+
+def run_theorem(theorem: Theorem, bound: int, max_lookahead: int, out_dir: Path,
+                timeout: float | None = None) -> ProofRecord:
+    """:func:`prove`, with a refutation or an unknown answer as a record rather than an exception."""
+    try:
+        proof = prove(theorem, bound, max_lookahead, out_dir, timeout)
+        return ProofRecord(theorem, Outcome.PROVED, proof.scope, proof.z3, proof.cvc5, proof.seconds)
+    except Refuted as refuted:
+        return ProofRecord(theorem, Outcome.REFUTED, refuted.scope, "sat", "sat", refuted.seconds, str(refuted.file))
+    except Unknown as unknown:
+        z3_answer, cvc5_answer = ("unknown", "-") if unknown.solver == "z3" else ("-", "unknown")
+        return ProofRecord(theorem, Outcome.UNKNOWN, f"N = {bound}, K <= {max_lookahead}", z3_answer, cvc5_answer,
+                           0.0, str(unknown.file))

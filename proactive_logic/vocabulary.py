@@ -1,0 +1,101 @@
+"""The toolkit's vocabularies, one enum each: every command-line choice, JSON
+value and file keyword that names an engine, an encoding, a mode, a policy, a
+checker, a picture format or a proof outcome comes from here.
+
+The enums are :class:`~enum.StrEnum`: a member *is* its spelling (``Mode.EQM
+== "eqm"``), so JSON and messages print the word and files compare directly.
+:func:`words` is what help texts and error messages list.  The exit codes are
+:class:`proactive_logic.errors.ExitCode`.
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
+from typing import Iterable
+
+
+class EngineName(StrEnum):
+    """The EqM engines (``--engine``; ``crosscheck --engines``)."""
+
+    REFERENCE = "reference"
+    ASP = "asp"
+    ASP_FACTORED = "asp-factored"
+    SMT = "smt"
+
+
+class AspEncoding(StrEnum):
+    """The ASP encodings (``--asp-encoding``, ``export-facts --encoding``).
+
+    ``--engine asp --asp-encoding factored`` is the engine ``asp-factored``:
+    :func:`engine_name` is the one place that says so."""
+
+    EXPLICIT = "explicit"
+    FACTORED = "factored"
+
+
+def engine_name(engine: str, encoding: str = AspEncoding.EXPLICIT) -> EngineName:
+    """The engine that ``--engine E --asp-encoding X`` names."""
+    name = EngineName(engine)
+    if name is EngineName.ASP and AspEncoding(encoding) is AspEncoding.FACTORED:
+        return EngineName.ASP_FACTORED
+    return name
+
+
+CLI_ENGINES = (EngineName.REFERENCE, EngineName.ASP, EngineName.SMT)
+"""The spellings ``--engine`` takes (the factored encoding is ``--asp-encoding``)."""
+
+
+class Mode(StrEnum):
+    """The paper's three proactive systems (section 4): ``run --mode``, a run's ``mode``."""
+
+    HIRR = "hirr"
+    EQM = "eqm"
+    INTEGRATED = "integrated"
+
+
+class PolicyName(StrEnum):
+    """Who acts in the closed loop (``check --policy``): nobody, or a mode."""
+
+    NONE = "none"
+    HIRR = "hirr"
+    EQM = "eqm"
+    INTEGRATED = "integrated"
+
+    @property
+    def mode(self) -> Mode | None:
+        return None if self is PolicyName.NONE else Mode(self.value)
+
+
+class Source(StrEnum):
+    """Where an opportunity comes from: EqM's pool, or HIRR's proposal (Algorithm 3)."""
+
+    EQM = "eqm"
+    HIRR = "hirr"
+
+
+class Checker(StrEnum):
+    """The closed-loop property checkers (``check --checker``)."""
+
+    ASP = "asp"
+    EXPLICIT = "explicit"
+
+
+class PictureFormat(StrEnum):
+    """``graph --format``."""
+
+    SVG = "svg"
+    PNG = "png"
+    DOT = "dot"
+
+
+class Outcome(StrEnum):
+    """A theorem's outcome in ``proactive prove``."""
+
+    PROVED = "proved"
+    REFUTED = "refuted"
+    UNKNOWN = "unknown"
+
+
+def words(values: Iterable[str]) -> str:
+    """``a, b, c``: the spellings of an enum (or any choices) for messages and help."""
+    return ", ".join(str(v) for v in values)

@@ -1,1 +1,0 @@
-"""The theorem catalogue, importable as ``proactive_logic.proofs``."""
