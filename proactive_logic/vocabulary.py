@@ -73,6 +73,13 @@ class Source(StrEnum):
     HIRR = "hirr"
 
 
+class RecognitionMethod(StrEnum):
+    """How HIRR recognises the intention (``recognize --method``, ``[hirr] method``)."""
+
+    SHORTEST_PLAN = "shortest-plan"      # the paper's Algorithm 1: the unique cheapest remaining plan
+    COST_DIFFERENCE = "cost-difference"  # Ramírez and Geffner (2010): the posterior from cost differences
+
+
 class Checker(StrEnum):
     """The closed-loop property checkers (``check --checker``)."""
 

@@ -2,6 +2,8 @@
 
 import json
 import shlex
+
+import pytest
 from fractions import Fraction
 
 from conftest import HIKING
@@ -93,15 +95,16 @@ def test_help_of_every_subcommand(capsys):
         assert all(example in out for example in EXAMPLES[command])
 
 
-def test_every_help_example_runs(tmp_path, monkeypatch, capsys):
+@pytest.mark.parametrize("example", [e for examples in EXAMPLES.values() for e in examples])
+def test_every_help_example_runs(example, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "examples").symlink_to(HIKING.parent)
-    for examples in EXAMPLES.values():
-        for example in examples:
-            command, _, comment = example.partition("#")
-            expected = int(comment.split("exit")[1].strip()) if "exit" in comment else 0
-            argv = shlex.split(command)
-            assert argv[0] == "proactive"
-            assert main(argv[1:]) == expected, example
+    command, _, comment = example.partition("#")
+    expected = int(comment.split("exit")[1].strip()) if "exit" in comment else 0
+    argv = shlex.split(command)
+    assert argv[0] == "proactive"
+    assert main(argv[1:]) == expected, example
     capsys.readouterr()
-    assert (tmp_path / "hiking.json").is_file()
+    for word in argv:
+        if word.endswith((".json", ".lp", ".svg", ".png", ".dot")) and "examples/" not in word and "--trace-out" not in argv:
+            assert (tmp_path / word).is_file(), word

@@ -55,12 +55,13 @@ def test_fulfilled_and_unsolvable_goals_are_not_intentions(hiking, hiking_pipeli
 
 def test_plans_are_computed_once_per_state_and_goal(hiking):
     sc = hiking.scenario
-    planner = Planner(sc.pddl, sc.human_actions)
-    state = hiking.state("s2.0")
-    first = recognize(planner, sc.goals, state)
-    calls = planner.stats.calls
-    assert calls == len(sc.goals)
-    assert recognize(planner, sc.goals, state) == first and planner.stats.calls == calls
+    for name, counted in (("in-process", "searches"), ("fast-downward-opt", "calls")):
+        planner = Planner(sc.pddl, sc.human_actions, name)
+        state = hiking.state("s2.0")
+        first = recognize(planner, sc.goals, state)
+        calls = getattr(planner.stats, counted)
+        assert calls == len(sc.goals) and planner.stats.fallbacks == 0
+        assert recognize(planner, sc.goals, state) == first and getattr(planner.stats, counted) == calls
 
 
 def test_plans_are_deterministic(hiking):

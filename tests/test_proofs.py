@@ -3,61 +3,63 @@ counterexample replayed through `proactive opps`."""
 
 import json
 from fractions import Fraction
+from pathlib import Path
 
 import pytest
 
+from conftest import ROOT
 from proactive_logic.cli import main
 from proactive_logic.model.conventions import NAMED
 from proactive_logic.verify.catalogue import CATALOGUE
-from proactive_logic.verify.prover import Refuted, prove, query
+from proactive_logic.verify.prover import Refuted, prove, query, run_theorem
 
 REFUTED = {t.name for t in CATALOGUE if t.expected == "refuted"}
+RECORD = json.loads((ROOT / "proofs" / "outcomes.json").read_text())
 
 
-@pytest.fixture(scope="module")
-def report(tmp_path_factory):
-    out = tmp_path_factory.mktemp("proofs")
-    import contextlib
-    import io
-
-    buffer = io.StringIO()
-    with contextlib.redirect_stdout(buffer):
-        code = main(["prove", "--json", "--output-dir", str(out)])
-    return code, json.loads(buffer.getvalue()), out
-
-
-def test_every_outcome_is_the_expected_one(report):
-    code, data, _ = report
-    assert code == 0 and data["all_as_expected"] and data["bound"] == 4 and data["horizon"] == 3
-    assert [t["theorem"] for t in data["theorems"]] == [t.name for t in CATALOGUE]
-    assert len(CATALOGUE) >= 10
-    for t in data["theorems"]:
-        assert t["outcome"] == t["expected"]
-        assert (t["z3"], t["cvc5"]) == (("sat", "sat") if t["outcome"] == "refuted" else ("unsat", "unsat"))
-
-
-def opps(capsys, path, conventions, horizon):
-    assert main(["opps", str(path), "--state", "x0", "--json", "--horizon", str(horizon), "--conventions", conventions]) == 0
+def opps(capsys, path, conventions, lookahead):
+    assert main(["opps", str(path), "--state", "x0", "--json", "-K", str(lookahead), "--conventions", conventions]) == 0
     return json.loads(capsys.readouterr().out)
 
 
-def test_counterexamples_replay_through_proactive_opps(report, capsys):
-    _, data, out = report
-    by_name = {t["theorem"]: t for t in data["theorems"]}
-    for name in REFUTED:
-        assert by_name[name]["counterexample"] is not None
-    system = json.loads((out / "desirable-state-in-equilibrium.json").read_text())
-    assert Fraction(system["states"]["x0"]["des"]) == 1
-    result = opps(capsys, out / "desirable-state-in-equilibrium.json", "default", system["lookahead"])
-    assert Fraction(result["eq"]) < 1  # fully desirable, not in equilibrium
+def replays(capsys, name: str, file: Path) -> bool:
+    """The counterexample, read back by ``proactive opps``, shows the violation the theorem names."""
+    if name == "desirable-state-in-equilibrium":
+        system = json.loads(file.read_text())
+        assert Fraction(system["states"]["x0"]["des"]) == 1
+        return Fraction(opps(capsys, file, "default", system["lookahead"])["eq"]) < 1  # fully desirable, not in equilibrium
+    low, high, conventions = {"opp6-below-opp5-inf-empty-one": (5, 6, "inf-empty-one"),
+                              "future-types-below-present": (1, 3, "default")}[name]
+    deg = {(o["type"], o["action"], o["k"]): Fraction(o["degree"]) for o in opps(capsys, file, conventions, 1)["opportunities"]}
+    return any(d > deg.get((low, a, k), 0) for (t, a, k), d in deg.items() if t == high)
 
-    result = opps(capsys, out / "opp6-below-opp5-inf-empty-one.json", "inf-empty-one", 1)
-    deg = {(o["type"], o["action"], o["k"]): Fraction(o["degree"]) for o in result["opportunities"]}
-    assert any(d > deg.get((5, a, k), 0) for (t, a, k), d in deg.items() if t == 6)
 
-    result = opps(capsys, out / "future-types-below-present.json", "default", 1)
-    deg = {(o["type"], o["action"], o["k"]): Fraction(o["degree"]) for o in result["opportunities"]}
-    assert any(d > deg.get((1, a, k), 0) for (t, a, k), d in deg.items() if t == 3)
+def test_the_record_covers_the_catalogue():
+    assert list(RECORD["theorems"]) == [t.name for t in CATALOGUE] and len(CATALOGUE) >= 10
+    assert (RECORD["bound"], RECORD["lookahead"]) == (4, 3)
+
+
+@pytest.mark.parametrize("theorem", CATALOGUE, ids=lambda t: t.name)
+def test_each_theorem_at_the_full_bound(theorem, tmp_path, capsys):
+    """The catalogue at the default bound (N = 4, K <= 3), each theorem once: the
+    expected outcome, the recorded solver answers, every counterexample replayed."""
+    record = run_theorem(theorem, RECORD["bound"], RECORD["lookahead"], tmp_path)
+    assert record.outcome == theorem.expected
+    assert (record.z3, record.cvc5) == (("sat", "sat") if record.outcome == "refuted" else ("unsat", "unsat"))
+    assert {"scope": record.scope, "z3": record.z3, "cvc5": record.cvc5, "outcome": record.outcome} \
+        == RECORD["theorems"][theorem.name]
+    if theorem.name in REFUTED:
+        assert record.file is not None and replays(capsys, theorem.name, Path(record.file))
+
+
+def test_the_json_report_at_a_small_bound(tmp_path, capsys):
+    assert main(["prove", "--json", "--bound", "2", "--lookahead", "1", "--output-dir", str(tmp_path)]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["all_as_expected"] and data["bound"] == 2 and data["lookahead"] == data["horizon"] == 1
+    assert [t["theorem"] for t in data["theorems"]] == [t.name for t in CATALOGUE]
+    for t in data["theorems"]:
+        assert t["outcome"] == t["expected"]
+        assert (t["counterexample"] is not None) == (t["outcome"] == "refuted")
 
 
 def test_a_wrong_expectation_fails_the_command(tmp_path, capsys, monkeypatch):

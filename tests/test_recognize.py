@@ -26,8 +26,10 @@ def args(*extra, goals=None, observations=None, domain=None):
 def test_json_contract(capsys):
     assert main(args("--json", observations=BREAKFAST / "observations.txt")) == 0
     out = json.loads(capsys.readouterr().out)
-    assert set(out) == {"plan_lengths", "intention", "plan", "next_action"}
+    assert set(out) == {"method", "plan_lengths", "plan_costs", "intention", "plan", "next_action"}
+    assert out["method"] == "shortest-plan"
     assert out["plan_lengths"] == {"(made_breakfast)": 2, "(made_sandwich)": 3, "(and (taken bread) (taken butter))": 1}
+    assert out["plan_costs"] == out["plan_lengths"]  # unit costs
     assert out["intention"] == "(and (taken bread) (taken butter))"
     assert out["plan"] == ["take(butter)"] and out["next_action"] == "take(butter)"
 
@@ -84,11 +86,12 @@ def test_unsupported_pddl_is_not_unsolvable(tmp_path, capsys):
     domain = tmp_path / "domain.pddl"
     text = (BREAKFAST / "domain.pddl").read_text()
     domain.write_text(text.replace(":effect (toasted ?f))", ":effect (when (taken jam) (toasted ?f)))"))
-    one_line_error(capsys, args(domain=domain), 5, "does not support")
+    one_line_error(capsys, args("--planner", "fast-downward-opt", domain=domain), 5, "does not support")
+    assert main(args("--json", domain=domain)) == 0  # the in-process planner takes conditional effects
 
 
 def test_planner_timeout(capsys):
-    one_line_error(capsys, args("--planner-timeout", "0.001"), 4, "no answer within 0.001 s")
+    one_line_error(capsys, args("--planner", "fast-downward-opt", "--planner-timeout", "0.001"), 4, "no answer within 0.001 s")
 
 
 def test_unknown_planner(capsys):
@@ -121,16 +124,17 @@ def test_broken_and_missing_planner_binary(broken_fast_downward):
     binary.unlink()
     binary.write_text("#!/bin/sh\necho 'Segmentation fault' >&2\nexit 139\n")
     binary.chmod(0o755)
-    proc = run_with(root, *args())
+    proc = run_with(root, *args("--planner", "fast-downward-opt"))
     assert proc.returncode == 3 and proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr
     assert "INTERNAL_ERROR" in proc.stderr and "Segmentation fault" in proc.stderr
     binary.unlink()
-    proc = run_with(root, *args())
+    proc = run_with(root, *args("--planner", "fast-downward-opt"))
     assert proc.returncode == 3 and proc.stderr.count("\n") == 1 and "Could not find 'downward'" in proc.stderr
 
 
 def test_run_reports_planner_failures_too(capsys):
-    one_line_error(capsys, ["run", "--mode", "hirr", "--planner-timeout", "0.001"], 4, "--planner-timeout")
+    one_line_error(capsys, ["run", "--mode", "hirr", "--planner", "fast-downward-opt", "--planner-timeout", "0.001"], 4,
+                   "--planner-timeout")
 
 
 def test_numeric_fluents_are_unsupported_not_bad_input(tmp_path, capsys):

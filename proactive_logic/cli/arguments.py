@@ -3,14 +3,15 @@
 from __future__ import annotations
 
 import argparse
+from fractions import Fraction
 
 from .. import __version__
 from ..pipeline.decision import MODES
-from ..vocabulary import AspEncoding, Checker, EngineName, PictureFormat, PolicyName, words
+from ..vocabulary import AspEncoding, Checker, EngineName, PictureFormat, PolicyName, RecognitionMethod, words
 from . import check, commands
 from .options import (
     EXIT_CODES_HELP, Parser, conventions_option, engine_and_json, engine_options, json_option, lookahead_option,
-    planner_options, positive, scenario_argument, solver_timeout_option, start_option, subcommand, system_argument,
+    planner_options, positive, rational, scenario_argument, solver_timeout_option, start_option, subcommand, system_argument,
     whole
 )
 
@@ -59,7 +60,15 @@ def _recognize(sub) -> None:
     p.add_argument("--domain", required=True, metavar="D.pddl")
     p.add_argument("--problem", required=True, metavar="P.pddl", help="its initial state is used; its :goal is ignored")
     p.add_argument("--goals", required=True, metavar="GOALS", help="one goal per line, e.g. (and (taken bread) (taken butter))")
-    p.add_argument("--observations", metavar="OBS", help="ground actions, one per line, applied from the initial state")
+    p.add_argument("--observations", metavar="OBS",
+                   help="ground actions, one per line: applied in order from the initial state (shortest-plan), "
+                        "or an ordered subsequence of the plan with gaps (cost-difference)")
+    p.add_argument("--method", choices=tuple(RecognitionMethod), default=RecognitionMethod.SHORTEST_PLAN,
+                   help="shortest-plan (default, the paper's: the unique cheapest remaining plan) or cost-difference "
+                        "(Ramirez and Geffner 2010: a posterior over the goals from c(G, O) - c(G, not O))")
+    p.add_argument("--beta", type=rational, default=Fraction(1), metavar="B",
+                   help="with cost-difference: P(O|G) = 1 / (1 + exp(B * delta)) (default 1, must be > 0)")
+    p.add_argument("--priors", metavar="FILE", help="with cost-difference: '<probability> <goal>' per line (default: uniform)")
     json_option(p)
     planner_options(p)
     p.set_defaults(func=commands.cmd_recognize)

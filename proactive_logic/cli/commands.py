@@ -16,6 +16,7 @@ from ..io.files import check_writable, write_atomically
 from ..io.resources import builtin_scenario
 from ..pipeline.decision import MODES
 from ..progress import Progress
+from ..report.recognition import recognition_lines
 from ..report.decisions import decision_table, evaluation_json, evaluation_table, reproduction_table, step_json
 from ..report.table import render
 from ..scenario.loading import load, load_scenario
@@ -52,7 +53,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     documents = []
     for mode in modes:
         run = scenario.run(args.run, mode)
-        steps = [(label, pipeline.decide(loaded.state(label), mode, lookahead)) for label in run.states]
+        states = [loaded.state(label) for label in run.states]
+        steps = [(label, pipeline.decide(s, mode, lookahead, tuple(states[: i + 1])))
+                 for i, (label, s) in enumerate(zip(run.states, states))]
         if args.json:
             documents.append(
                 {"scenario": scenario.name, "mode": mode, "steps": [step_json(loaded.system, l, d) for l, d in steps]}
@@ -67,16 +70,12 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_recognize(args: argparse.Namespace) -> int:
-    result = recognize_files(args.domain, args.problem, args.goals, args.observations, args.planner, args.planner_timeout)
+    result = recognize_files(args.domain, args.problem, args.goals, args.observations, args.planner,
+                             args.planner_timeout, args.method, args.beta, args.priors)
     if args.json:
         print_json(result)
     else:
-        for goal, length in result["plan_lengths"].items():
-            print(f"{goal}: {'unsolvable' if length is None else f'{length} action(s)'}")
-        print(f"intention: {result['intention'] or 'none'}")
-        if result["intention"]:
-            print(f"plan: {' '.join(result['plan']) or '(empty)'}")
-            print(f"next action: {result['next_action']}")
+        print("\n".join(recognition_lines(result)))
     return ExitCode.OK
 
 

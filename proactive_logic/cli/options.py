@@ -10,8 +10,10 @@ both (K everywhere but ``check``, where it is H) and stays accepted.
 from __future__ import annotations
 
 import argparse
+from fractions import Fraction
 
 from ..errors import EXIT_MEANINGS, ExitCode
+from ..exact import parse_fraction
 from ..hirr.planner import DEFAULT_PLANNER, DEFAULT_TIMEOUT
 from ..model.conventions import NAMED as CONVENTIONS
 from ..vocabulary import CLI_ENGINES, AspEncoding
@@ -72,6 +74,17 @@ def positive(text: str) -> int:
     return value
 
 
+def rational(text: str) -> Fraction:
+    """A number > 0, read exactly (a decimal or p/q)."""
+    try:
+        value = parse_fraction(text)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(f"expected a number such as 1, 0.5 or 1/2, got {text!r} ({error})") from None
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
+    return value
+
+
 def seconds(text: str) -> float:
     try:
         value = float(text)
@@ -99,9 +112,11 @@ def lookahead_option(p: argparse.ArgumentParser, default: int | None = None, hel
 
 def planner_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--planner", default=DEFAULT_PLANNER, metavar="NAME",
-                   help=f"unified-planning engine for the human's plans (default: {DEFAULT_PLANNER}, A* with LM-cut)")
+                   help=f"the human's plans: {DEFAULT_PLANNER} (default: grounded once by Fast Downward's translator, "
+                        f"exact search in this process, Fast Downward for a search past its budget) or a "
+                        f"unified-planning engine such as fast-downward-opt (A* with LM-cut, a process per query)")
     p.add_argument("--planner-timeout", type=seconds, default=DEFAULT_TIMEOUT, metavar="SECONDS",
-                   help=f"time limit of one planner call (default: {DEFAULT_TIMEOUT:g})")
+                   help=f"time limit for each goal's plan (default: {DEFAULT_TIMEOUT:g})")
 
 
 def scenario_argument(p: argparse.ArgumentParser) -> None:

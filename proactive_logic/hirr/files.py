@@ -1,10 +1,15 @@
-"""``proactive recognize``: intention recognition on any STRIPS-style PDDL domain.
+"""``proactive recognize``: intention recognition on PDDL domains as third parties write them.
 
 GOALS: one goal per line, a conjunction of ground literals in PDDL syntax,
 ``(made_breakfast)`` or ``(and (taken bread) (not (hungry me)))``; blank lines
 and lines starting with ``;`` are skipped.  OBS: one ground action per line,
-``(take bread)`` or ``take(bread)``, applied in order from the problem's
-initial state.  Every domain action is taken to be the human's.
+``(take bread)`` or ``take(bread)``; each is checked alone (its arity and
+the types of its objects), nothing else is grounded for it.  With
+``--method shortest-plan`` (the paper's) they are applied in order from the
+problem's initial state; with ``--method cost-difference`` they are an
+ordered subsequence of the human's plan, with gaps (:mod:`.posterior`).
+PRIORS (``--priors``): ``<probability> <goal>`` per line.  Every domain
+action is taken to be the human's.
 """
 
 from __future__ import annotations
@@ -13,13 +18,18 @@ import re
 from pathlib import Path
 from typing import Iterator
 
+from fractions import Fraction
+
 from ..errors import InputError
-from .recognition import recognize
+from ..exact import parse_fraction
 from ..io.files import read_text
-from ..model.system import Goal, Literal
-from .planner import Planner
 from ..model.atoms import ground_text, split_atom
-from ..scenario.pddl import PddlModel
+from ..model.system import Goal, Literal
+from ..scenario.pddl import GroundAction, PddlModel
+from ..vocabulary import RecognitionMethod
+from .planner import Planner
+from .posterior import cost_difference_recognition
+from .recognition import recognize
 
 _TOKEN = re.compile(r"\(|\)|[^\s()]+")
 
@@ -103,8 +113,10 @@ def _ground_action(text: str) -> tuple[str, tuple[str, ...]]:
     return split_atom(text)
 
 
-def apply_observations(path: str | Path, pddl: PddlModel) -> frozenset[str]:
-    state = pddl.initial_atoms
+def read_observations(path: str | Path, pddl: PddlModel) -> tuple[tuple[int, str, GroundAction], ...]:
+    """(line, ground name, action) of each observed action; only the named
+    instance is built (its arity and the types of its objects checked)."""
+    observed = []
     for number, text in _entries(path):
         try:
             name, args = _ground_action(text.lower())
@@ -112,24 +124,71 @@ def apply_observations(path: str | Path, pddl: PddlModel) -> frozenset[str]:
             raise InputError(str(path), f"line {number}", f"bad action {text!r}: {error}") from None
         if name not in pddl.actions:
             raise InputError(str(path), f"line {number}", f"unknown action {name!r}")
-        ground = next((g for g in pddl.ground(name) if g.args == args), None)
-        if ground is None:
-            raise InputError(str(path), f"line {number}", f"{text}: no such ground action (wrong objects or arity)")
-        if not ground.applicable(state):
+        try:
+            action = pddl.instance(name, args)
+        except ValueError as error:
+            raise InputError(str(path), f"line {number}", f"{text}: no such ground action ({error})") from None
+        observed.append((number, action.name, action))
+    return tuple(observed)
+
+
+def apply_observations(path: str | Path, pddl: PddlModel) -> frozenset[str]:
+    """The state after the observed actions, applied in order from the initial state."""
+    state = pddl.initial_atoms
+    for number, text, action in read_observations(path, pddl):
+        if not action.applicable(state):
             raise InputError(str(path), f"line {number}", f"{text} is not applicable after the observations before it")
-        state = ground.apply(state)
+        state = action.apply(state)
     return state
 
 
+def read_priors(path: str | Path, goals: tuple[Goal, ...]) -> dict[str, Fraction]:
+    """``P(G)`` by goal: one line per goal, ``<probability> <goal as in the goals file>``
+    (a decimal or ``p/q`` > 0); every goal once; normalised to sum 1."""
+    names = {" ".join(_TOKEN.findall(g.name)): g.name for g in goals}
+    priors: dict[str, Fraction] = {}
+    for number, text in _entries(path):
+        value, _, goal_text = text.partition(" ")
+        try:
+            p = parse_fraction(value.strip())
+        except ValueError as error:
+            raise InputError(str(path), f"line {number}", f"bad probability {value!r}: {error}") from None
+        key = " ".join(_TOKEN.findall(goal_text.strip()))
+        name = names.get(key)
+        if name is None:
+            raise InputError(str(path), f"line {number}", f"unknown goal {goal_text.strip()!r} (the goals: {', '.join(names.values())})")
+        if name in priors:
+            raise InputError(str(path), f"line {number}", f"a second prior for {name}")
+        if p <= 0:
+            raise InputError(str(path), f"line {number}", f"a prior must be > 0, got {value}")
+        priors[name] = p
+    missing = [g.name for g in goals if g.name not in priors]
+    if missing:
+        raise InputError(str(path), None, f"no prior for {', '.join(missing)}")
+    total = sum(priors.values())
+    return {g: p / total for g, p in priors.items()}
+
+
 def recognize_files(domain: str, problem: str, goals_file: str, observations: str | None,
-                    planner_name: str, timeout: float) -> dict:
+                    planner_name: str, timeout: float, method: str = RecognitionMethod.SHORTEST_PLAN,
+                    beta: Fraction = Fraction(1), priors_file: str | None = None) -> dict:
+    """``proactive recognize``: the JSON document (see the README)."""
     pddl = PddlModel(Path(domain), Path(problem))
     goals = read_goals(goals_file, pddl)
-    state = apply_observations(observations, pddl) if observations else pddl.initial_atoms
     planner = Planner(pddl, tuple(pddl.actions), planner_name, timeout)
+    if RecognitionMethod(method) is RecognitionMethod.COST_DIFFERENCE:
+        observed = read_observations(observations, pddl) if observations else ()
+        priors = read_priors(priors_file, goals) if priors_file else None
+        result = cost_difference_recognition(planner, goals, pddl.initial_atoms, tuple(o[1] for o in observed), beta, priors)
+        return result.to_json()
+    if priors_file:
+        raise InputError(None, "--priors", "priors belong to --method cost-difference")
+    state = apply_observations(observations, pddl) if observations else pddl.initial_atoms
     rec = recognize(planner, goals, state)
     return {
+        "method": RecognitionMethod.SHORTEST_PLAN,
         "plan_lengths": rec.plan_lengths,
+        "plan_costs": rec.plan_costs,
         "intention": rec.intention,
         "plan": list(rec.plan),
         "next_action": rec.next_action,

@@ -1,9 +1,30 @@
-"""The planner adapter: shortest human plans with Fast Downward through unified-planning.
+"""The planning layer: cheapest human plans, grounded once and searched in-process.
 
-``fast-downward-opt`` is A* with the admissible LM-cut heuristic; with the plan
-length as quality metric, unified-planning reports ``SOLVED_OPTIMALLY``.
-Statuses are never guessed: only ``UNSOLVABLE_PROVEN`` counts as unsolvable;
-a timeout, a crash, a missing planner or an unsupported feature raises.
+Planners (``--planner``)
+    ``in-process`` (the default): the PDDL domain is grounded once by Fast
+    Downward's translator, run in this process (:mod:`.fd_translate`), and
+    every (state, goal) query is an exact search over bitset states
+    (:mod:`.search`: breadth-first with unit costs, Dijkstra with action
+    costs, on the part of the task relevant to the goal).  A search that
+    expands more than ``node_budget`` states falls back to
+    ``fast-downward-opt`` for that query, with the time left.
+    ``fast-downward-opt`` or any other unified-planning engine name: one
+    planner process per query (A* with LM-cut for Fast Downward), each in a
+    private temporary working directory (Fast Downward writes
+    ``output.sas`` there: two runs in one directory never share a file).
+"Shortest" is cheapest
+    With ``:action-costs`` a plan's cost is the sum of its actions' costs
+    (``(increase (total-cost) N)``) and the planner minimises it; without,
+    every action costs 1 and cost is length.
+Statuses are never guessed
+    Only an exhausted search (or a planner's proof) counts as unsolvable; a
+    timeout raises :class:`~proactive_logic.errors.SolverTimeout` naming the
+    goal and the time spent; a crash, a missing planner or an unsupported
+    feature raises.  ``timeout`` (``--planner-timeout``) is per goal.
+Cache
+    Results are kept per (state restricted to the PDDL predicates, goal):
+    each is computed once per planner, whichever caller asks (the pipeline,
+    the closed loop, ``recognize``, ``reproduce``).
 """
 
 from __future__ import annotations
@@ -14,15 +35,24 @@ import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from enum import Enum
-from typing import Iterator
+from typing import Iterator, Sequence
 
 from ..errors import SolverError, SolverTimeout, SolverUnsupported
-from ..model.system import Atoms, Goal
 from ..model.atoms import split_atom
+from ..model.system import Atoms, Goal
 from ..scenario.pddl import PddlModel
+from .cost_difference import cost_with_observations, cost_without_observations
+from .fd_translate import Unsupported
+from .grounded import GroundTask, PlanAnswer, UngroundedAtom, ground_task
+from .search import optimal_plan
 
-DEFAULT_PLANNER = "fast-downward-opt"
+IN_PROCESS = "in-process"
+FAST_DOWNWARD = "fast-downward-opt"
+DEFAULT_PLANNER = IN_PROCESS
 DEFAULT_TIMEOUT = 60.0
+NODE_BUDGET = 2_000_000
+"""States the in-process search may expand for one query before it hands the
+query to Fast Downward (about 10-20 s of Python on the reference machine)."""
 
 
 @contextmanager
@@ -45,7 +75,7 @@ def private_directory() -> Iterator[None]:
 class PlanStatus(str, Enum):
     SOLVED = "solved"
     FULFILLED = "fulfilled"  # the goal holds already: the empty plan, not an intention
-    UNSOLVABLE = "unsolvable"  # proved by the planner
+    UNSOLVABLE = "unsolvable"  # proved by the search or the planner
 
 
 @dataclass(frozen=True)
@@ -53,6 +83,7 @@ class PlanResult:
     goal: str
     status: PlanStatus
     plan: tuple[str, ...] | None
+    cost: int | None = None  # the plan's cost (its length with unit costs); None when unsolvable
 
     @property
     def length(self) -> int | None:
@@ -61,35 +92,193 @@ class PlanResult:
 
 @dataclass
 class PlannerStats:
-    calls: int = 0
-    seconds: float = 0.0
+    calls: int = 0          # planner processes started
+    searches: int = 0       # in-process searches
+    fallbacks: int = 0      # in-process searches handed to Fast Downward
+    seconds: float = 0.0    # time spent planning, grounding included
 
 
 @dataclass
 class Planner:
-    """Shortest plans from a state to a goal using the human's actions.
-
-    Results are cached per (state, goal): a plan is computed once per run.
-    """
+    """Cheapest plans from a state to a goal using the human's actions (see the module text)."""
 
     pddl: PddlModel
     human_actions: tuple[str, ...]
     name: str = DEFAULT_PLANNER
     timeout: float = DEFAULT_TIMEOUT
+    node_budget: int = NODE_BUDGET
     stats: PlannerStats = field(default_factory=PlannerStats)
     _cache: dict = field(default_factory=dict, repr=False)
+    _task: GroundTask | None = field(default=None, repr=False)
+    _extra: set = field(default_factory=set, repr=False)
+    _unsupported: str | None = field(default=None, repr=False)
+
+    # -- the public queries -------------------------------------------------------------
+    def pddl_state(self, state: Atoms) -> Atoms:
+        """The atoms of ``state`` the PDDL domain declares (a clock atom, say, is not planned over)."""
+        return frozenset(a for a in state if split_atom(a)[0] in self.pddl.predicates)
 
     def shortest_plan(self, state: Atoms, goal: Goal) -> PlanResult:
-        pddl_state = frozenset(a for a in state if split_atom(a)[0] in self.pddl.predicates)
+        """The cheapest plan to ``goal`` (cached)."""
+        pddl_state = self.pddl_state(state)
         key = (pddl_state, goal)
         found = self._cache.get(key)
         if found is None:
-            if goal.satisfied(pddl_state):
-                found = PlanResult(goal.name, PlanStatus.FULFILLED, ())
-            else:
-                found = self._solve(pddl_state, goal)
+            start = time.perf_counter()
+            try:
+                if goal.satisfied(pddl_state):
+                    found = PlanResult(goal.name, PlanStatus.FULFILLED, (), 0)
+                else:
+                    found = self._solve(pddl_state, goal, start)
+            finally:
+                self.stats.seconds += time.perf_counter() - start
             self._cache[key] = found
         return found
+
+    def costs_with_and_without(self, state: Atoms, goal: Goal, observations: Sequence[str]) -> tuple[int | None, int | None]:
+        """Ramírez and Geffner's c(G, O) and c(G, not O): the cheapest plan from
+        ``state`` to ``goal`` that embeds the observed actions in order (with
+        gaps), and the cheapest that does not (``None``: there is none)."""
+        pddl_state = self.pddl_state(state)
+        key = ("observed", pddl_state, goal, tuple(observations))
+        found = self._cache.get(key)
+        if found is None:
+            start = time.perf_counter()
+            try:
+                task = self._grounded(pddl_state)
+                if task is None:
+                    raise SolverUnsupported(f"planner {self.name} (goal {goal.name})",
+                                            f"observations compiled into the task need the in-process planner: {self._unsupported}")
+                pos, neg = _goal_atoms(goal)
+                answers = []
+                for search in (cost_with_observations, cost_without_observations):
+                    left = self.timeout - (time.perf_counter() - start)
+                    answer = search(task, pddl_state, pos, neg, tuple(observations), self.node_budget, max(left, 0.0))
+                    self.stats.searches += 1
+                    answers.append(self._exact(answer, goal, start))
+                found = self._cache[key] = tuple(answers)
+            finally:
+                self.stats.seconds += time.perf_counter() - start
+        return found
+
+    # -- in-process ---------------------------------------------------------------------
+    def _grounded(self, state: Atoms) -> GroundTask | None:
+        """The grounded human task covering ``state``, or ``None`` when the
+        in-process planner cannot take this domain.
+
+        The translator compiles away the predicates no action changes, with
+        their initial values; a scenario's free-run may change them all the
+        same.  A state that sets such an atom, clears one, or holds an atom
+        the last grounding did not reach makes the task grounded again with
+        those atoms kept as fluents (once per new atom: the grounding is
+        kept)."""
+        if self._unsupported is not None:
+            return None
+        while self._task is None or not self._covers(self._task, state):
+            new = set(state) - set(self.pddl.initial_atoms)
+            if self._task is not None:
+                new |= set(self._task.static_true) - set(state)
+            if self._task is not None and new <= self._extra:
+                raise SolverError(f"planner {self.name}", f"the grounding does not cover the state {sorted(state)}")
+            self._extra |= new
+            try:
+                self._task = ground_task(self.pddl.domain_file, self.pddl.problem_file, self.human_actions,
+                                         sorted(self._extra))
+            except Unsupported as error:
+                self._unsupported = str(error)
+                return None
+            except Exception as error:  # the translator's parser or normaliser refused the files
+                self._unsupported = " ".join(str(error).split()) or type(error).__name__
+                return None
+        return self._task
+
+    @staticmethod
+    def _covers(task: GroundTask, state: Atoms) -> bool:
+        if not task.static_true <= state:
+            return False
+        try:
+            task.state_indices(state)
+            return True
+        except (UngroundedAtom, ValueError):
+            return False
+
+    def _exact(self, answer: PlanAnswer, goal: Goal, start: float) -> int | None:
+        if answer.status == "budget":
+            spent = time.perf_counter() - start
+            raise SolverTimeout(f"planner {self.name} (goal {goal.name})",
+                                f"no answer within {self.timeout:g} s (--planner-timeout; {spent:.1f} s spent, "
+                                f"{answer.expanded} states searched)")
+        return answer.cost if answer.status == "solved" else None
+
+    def _solve(self, state: Atoms, goal: Goal, start: float) -> PlanResult:
+        task = self._grounded(state) if self.name == IN_PROCESS else None
+        if task is not None:
+            pos, neg = _goal_atoms(goal)
+            answer = optimal_plan(task, state, pos, neg, self.node_budget, self.timeout)
+            self.stats.searches += 1
+            if answer.status == "solved":
+                return PlanResult(goal.name, PlanStatus.SOLVED, answer.plan, answer.cost)
+            if answer.status == "unsolvable":
+                return PlanResult(goal.name, PlanStatus.UNSOLVABLE, None)
+            self.stats.fallbacks += 1
+        left = self.timeout - (time.perf_counter() - start)
+        if left <= 0:
+            raise SolverTimeout(f"planner {self.name} (goal {goal.name})",
+                                f"no answer within {self.timeout:g} s (--planner-timeout; "
+                                f"{time.perf_counter() - start:.1f} s spent)")
+        return self._fast_downward(state, goal, left, start)
+
+    # -- a planner process ----------------------------------------------------------------
+    def _fast_downward(self, state: Atoms, goal: Goal, timeout: float, start: float) -> PlanResult:
+        from unified_planning.engines import PlanGenerationResultStatus as Status
+        from unified_planning.exceptions import UPNoRequestedEngineAvailableException
+        from unified_planning.shortcuts import OneshotPlanner, get_environment
+
+        environment = get_environment()
+        environment.credits_stream = None  # the planner's credits banner
+        problem = self._problem(state, goal)
+        name = FAST_DOWNWARD if self.name == IN_PROCESS else self.name
+        where = f"planner {name} (goal {goal.name})"
+        try:
+            with private_directory(), OneshotPlanner(name=name) as planner:
+                if not planner.supports(problem.kind):
+                    raise SolverUnsupported(where, "the planner does not support this PDDL (its features: "
+                                            f"{', '.join(sorted(problem.kind.features))})")
+                result = planner.solve(problem, timeout=timeout)
+        except SolverUnsupported:
+            raise
+        except UPNoRequestedEngineAvailableException:
+            raise SolverError(where, f"no planner named {name!r} is installed") from None
+        except Exception as error:  # the planner or its binary failed
+            text = " ".join(str(error).split()) or type(error).__name__
+            raise SolverError(where, f"failed: {text}") from None
+        finally:
+            self.stats.calls += 1
+        status = result.status
+        if status == Status.SOLVED_OPTIMALLY:
+            actions = tuple(
+                f"{a.action.name}({','.join(str(p) for p in a.actual_parameters)})" if a.actual_parameters else a.action.name
+                for a in result.plan.actions
+            )
+            return PlanResult(goal.name, PlanStatus.SOLVED, actions, self._cost(actions, where))
+        if status == Status.UNSOLVABLE_PROVEN:
+            return PlanResult(goal.name, PlanStatus.UNSOLVABLE, None)
+        if status == Status.TIMEOUT:
+            raise SolverTimeout(where, f"no answer within {self.timeout:g} s (--planner-timeout; "
+                                       f"{time.perf_counter() - start:.1f} s spent)")
+        if status == Status.UNSUPPORTED_PROBLEM:
+            raise SolverUnsupported(where, "the planner does not support this problem")
+        last = next((m.message.strip().splitlines()[-1] for m in reversed(result.log_messages or []) if m.message.strip()), "")
+        raise SolverError(where, f"gave status {status.name}" + (f": {last}" if last else ""))
+
+    def _cost(self, plan: tuple[str, ...], where: str) -> int:
+        costs = self.pddl.action_costs
+        if costs is None:
+            return len(plan)
+        try:
+            return sum(costs[split_atom(a)[0]] for a in plan)
+        except KeyError as error:
+            raise SolverUnsupported(where, f"the cost of action {error} depends on its arguments") from None
 
     def _problem(self, state: Atoms, goal: Goal):
         from unified_planning.model.metrics import MinimizeSequentialPlanLength
@@ -102,15 +291,17 @@ class Planner:
         for name in self.human_actions:
             problem.add_action(source.action(name))
         problem.clear_goals()
-        problem.clear_quality_metrics()
+        if self.pddl.action_costs is None:
+            problem.clear_quality_metrics()
+            problem.add_quality_metric(MinimizeSequentialPlanLength())
         for fluent_exp in source.explicit_initial_values:
-            problem.set_initial_value(fluent_exp, False)
+            if fluent_exp.type.is_bool_type():
+                problem.set_initial_value(fluent_exp, False)
         for atom in state:
             problem.set_initial_value(self._fluent(problem, atom), True)
         for lit in goal.literals:
             exp = self._fluent(problem, lit.atom)
             problem.add_goal(exp if lit.positive else Not(exp))
-        problem.add_quality_metric(MinimizeSequentialPlanLength())
         return problem
 
     @staticmethod
@@ -118,44 +309,7 @@ class Planner:
         predicate, args = split_atom(atom)
         return problem.fluent(predicate)(*(problem.object(a) for a in args))
 
-    def _solve(self, state: Atoms, goal: Goal) -> PlanResult:
-        from unified_planning.engines import PlanGenerationResultStatus as Status
-        from unified_planning.exceptions import UPNoRequestedEngineAvailableException
-        from unified_planning.shortcuts import OneshotPlanner, get_environment
 
-        environment = get_environment()
-        environment.credits_stream = None  # the planner's credits banner
-        problem = self._problem(state, goal)
-        where = f"planner {self.name} (goal {goal.name})"
-        start = time.perf_counter()
-        try:
-            with private_directory(), OneshotPlanner(name=self.name) as planner:
-                if not planner.supports(problem.kind):
-                    raise SolverUnsupported(where, "the planner does not support this PDDL (its features: "
-                                            f"{', '.join(sorted(problem.kind.features))})")
-                result = planner.solve(problem, timeout=self.timeout)
-        except SolverUnsupported:
-            raise
-        except UPNoRequestedEngineAvailableException:
-            raise SolverError(where, f"no planner named {self.name!r} is installed") from None
-        except Exception as error:  # the planner or its binary failed
-            text = " ".join(str(error).split()) or type(error).__name__
-            raise SolverError(where, f"failed: {text}") from None
-        finally:
-            self.stats.calls += 1
-            self.stats.seconds += time.perf_counter() - start
-        status = result.status
-        if status == Status.SOLVED_OPTIMALLY:
-            actions = tuple(
-                f"{a.action.name}({','.join(str(p) for p in a.actual_parameters)})" if a.actual_parameters else a.action.name
-                for a in result.plan.actions
-            )
-            return PlanResult(goal.name, PlanStatus.SOLVED, actions)
-        if status == Status.UNSOLVABLE_PROVEN:
-            return PlanResult(goal.name, PlanStatus.UNSOLVABLE, None)
-        if status == Status.TIMEOUT:
-            raise SolverTimeout(where, f"no answer within {self.timeout:g} s (--planner-timeout)")
-        if status == Status.UNSUPPORTED_PROBLEM:
-            raise SolverUnsupported(where, "the planner does not support this problem")
-        last = next((m.message.strip().splitlines()[-1] for m in reversed(result.log_messages or []) if m.message.strip()), "")
-        raise SolverError(where, f"gave status {status.name}" + (f": {last}" if last else ""))
+def _goal_atoms(goal: Goal) -> tuple[frozenset[str], frozenset[str]]:
+    return (frozenset(l.atom for l in goal.literals if l.positive),
+            frozenset(l.atom for l in goal.literals if not l.positive))

@@ -1,7 +1,8 @@
 """Human intention recognition and reasoning (HIRR): Equation 1, Algorithms 1 and 3.
 
 Recognition (Algorithm 1)
-    For each goal g in G_H the planner finds the shortest human plan from s.
+    For each goal g in G_H the planner finds the shortest human plan from s
+    (the cheapest, when the domain has action costs).
     A goal that already holds in s is *fulfilled*: it has the empty plan and
     is not an intention.  A goal the planner proved unsolvable is excluded.
     The intention is the unique goal with the shortest plan among the rest;
@@ -30,6 +31,7 @@ from ..errors import ModelError
 from ..exact import ONE
 from ..model.system import Atoms, Goal
 from .planner import Planner, PlanResult, PlanStatus
+from .posterior import cost_difference_recognition
 from ..model.atoms import split_atom
 from ..vocabulary import Source
 from ..scenario.pddl import PddlModel
@@ -47,6 +49,10 @@ class Recognition:
         return {p.goal: p.length for p in self.plans}
 
     @property
+    def plan_costs(self) -> dict[str, int | None]:
+        return {p.goal: p.cost for p in self.plans}
+
+    @property
     def next_action(self) -> str | None:
         return self.plan[0] if self.plan else None
 
@@ -56,11 +62,51 @@ def recognize(planner: Planner, goals: tuple[Goal, ...], state: Atoms) -> Recogn
     open_plans = [p for p in plans if p.status is PlanStatus.SOLVED]
     if not open_plans:
         return Recognition(plans, None, ())
-    shortest = min(p.length for p in open_plans)
-    best = [p for p in open_plans if p.length == shortest]
+    shortest = min(p.cost for p in open_plans)
+    best = [p for p in open_plans if p.cost == shortest]
     if len(best) != 1:
         return Recognition(plans, None, ())
     return Recognition(plans, best[0].goal, best[0].plan)
+
+
+def observed_actions(pddl: PddlModel, human_actions: tuple[str, ...], history: tuple[Atoms, ...]) -> tuple[str, ...]:
+    """The human's actions seen along an observed run: between two consecutive
+    states ``p, q``, the one human action instance applicable in ``p`` whose
+    effect changes something and changes nothing that ``q`` does not show
+    (the free-run may change more).  No such action, or several, is no
+    observation."""
+    seen = []
+    for p, q in zip(history, history[1:]):
+        p_pddl = frozenset(a for a in p if split_atom(a)[0] in pddl.predicates)
+        q_pddl = frozenset(a for a in q if split_atom(a)[0] in pddl.predicates)
+        moved = p_pddl ^ q_pddl
+        explaining = []
+        for name in human_actions:
+            for action in pddl.ground(name):
+                if action.applicable(p_pddl):
+                    changed = action.apply(p_pddl) ^ p_pddl
+                    if changed and changed <= moved:
+                        explaining.append(action.name)
+        if len(explaining) == 1:
+            seen.append(explaining[0])
+    return tuple(seen)
+
+
+def recognize_by_cost_difference(planner: Planner, goals: tuple[Goal, ...], state: Atoms,
+                                 history: tuple[Atoms, ...]) -> Recognition:
+    """Algorithm 1 with Ramírez and Geffner's posterior in place of the shortest
+    plan: the observations are the human's actions seen along ``history`` (the
+    run up to ``state``), the posterior is over plans from the run's first
+    state, and the intention is the unique most likely goal; its plan is the
+    cheapest from ``state``."""
+    start = history[0] if history else state
+    observations = observed_actions(planner.pddl, planner.human_actions, history)
+    ranked = cost_difference_recognition(planner, goals, start, observations)
+    plans = tuple(planner.shortest_plan(state, g) for g in goals)
+    chosen = next((p for p in plans if p.goal == ranked.intention), None)
+    if chosen is None or chosen.status is not PlanStatus.SOLVED:
+        return Recognition(plans, None, ())
+    return Recognition(plans, chosen.goal, chosen.plan)
 
 
 @dataclass(frozen=True)
@@ -95,7 +141,10 @@ def propose(pddl: PddlModel, robot_actions: tuple[str, ...], goals: tuple[Goal, 
     action = recognition.next_action
     assert action is not None
     name, args = split_atom(action)
-    ground = next((g for g in pddl.ground(name) if g.args == args), None)
+    try:
+        ground = pddl.instance(name, args)
+    except ValueError:
+        ground = None
     if ground is None or not ground.applicable(state):
         raise ModelError("hirr", f"the planner's action {action} is not applicable in the state it was planned from")
     result = ground.apply(state)

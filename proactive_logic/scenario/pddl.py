@@ -50,6 +50,12 @@ def _always(_: frozenset[str]) -> bool:
     return True
 
 
+def _type_name(up_type) -> str:
+    """A parameter's or object's type as the domain names it (unified-planning
+    prints a subtype as ``"truck - vehicle"``)."""
+    return up_type.name if up_type.is_user_type() else str(up_type)
+
+
 def _location(message: str) -> str | None:
     match = re.search(r"line:? *(\d+),? *col:? *(\d+)", message)
     return f"line {match.group(1)} column {match.group(2)}" if match else None
@@ -75,8 +81,8 @@ class PddlModel:
             if not fluent.type.is_bool_type():
                 raise UnsupportedInput(self.domain_file, f"function {fluent.name}",
                                        "numeric fluents are not supported (only Boolean predicates)")
-            self.predicates[fluent.name] = tuple(str(p.type) for p in fluent.signature)
-        self.objects: dict[str, str] = {o.name: str(o.type) for o in self.problem.all_objects}
+            self.predicates[fluent.name] = tuple(_type_name(p.type) for p in fluent.signature)
+        self.objects: dict[str, str] = {o.name: _type_name(o.type) for o in self.problem.all_objects}
         self._by_type: dict[str, tuple[str, ...]] = {}
         self.initial_atoms = frozenset(
             self._atom_of(fluent_exp, {})
@@ -84,7 +90,30 @@ class PddlModel:
             if value.is_true()
         )
         self.actions = {a.name: a for a in self.problem.actions}
+        self.action_costs = self._action_costs(self.problem)
         self._grounded: dict[str, tuple[GroundAction, ...]] = {}
+
+    def _action_costs(self, problem) -> dict[str, int] | None:
+        """Each action's cost under ``(:metric minimize (total-cost))``; ``None``
+        without action costs (every action costs 1).  A cost that depends on
+        the action's arguments is not supported."""
+        from unified_planning.model.metrics import MinimizeActionCosts
+
+        metrics = [m for m in problem.quality_metrics if isinstance(m, MinimizeActionCosts)]
+        if not metrics:
+            return None
+        costs = {}
+        for action in problem.actions:
+            value = metrics[0].get_action_cost(action)
+            if value is None or not (value.is_int_constant() or value.is_real_constant()):
+                raise UnsupportedInput(self.domain_file, f"action {action.name}",
+                                       f"action costs that depend on the arguments are not supported (cost {value})")
+            number = value.constant_value()
+            if number < 0 or number != int(number):
+                raise UnsupportedInput(self.domain_file, f"action {action.name}",
+                                       f"action costs must be whole numbers >= 0, got {number}")
+            costs[action.name] = int(number)
+        return costs
 
     def _parse(self, reader_cls, domain: Path, problem: Path):
         try:
@@ -155,31 +184,49 @@ class PddlModel:
 
     # -- grounding --------------------------------------------------------------
     def ground(self, action_name: str) -> tuple[GroundAction, ...]:
-        """Every ground instance of a PDDL action, in object order."""
+        """Every ground instance of a PDDL action, in object order (for the robot's
+        action schemes of a scenario; the planner grounds with Fast Downward's translator)."""
         found = self._grounded.get(action_name)
         if found is not None:
             return found
-        action = self.actions[action_name]
-        params = list(action.parameters)
-        domains = [self.objects_of(str(p.type)) for p in params]
-        instances = []
-        for values in itertools.product(*domains):
-            binding = {p.name: v for p, v in zip(params, values)}
-            try:
-                pre = self._compile_all(action.preconditions, binding)
-                add, delete = [], []
-                for effect in action.effects:
-                    if not effect.value.is_bool_constant():
-                        raise ValueError(f"unsupported effect {effect}")
-                    test = self._compile(effect.condition, binding) if effect.is_conditional() else _always
-                    target = add if effect.value.is_true() else delete
-                    target.append((test, self._atom_of(effect.fluent, binding)))
-            except (ValueError, KeyError) as error:
-                raise UnsupportedInput(self.domain_file, f"action {action_name}", f"unsupported PDDL: {error}") from None
-            conditional = any(e.is_conditional() for e in action.effects)
-            instances.append(GroundAction(action_name, tuple(values), pre, tuple(add), tuple(delete), conditional))
-        found = self._grounded[action_name] = tuple(instances)
+        params = list(self.actions[action_name].parameters)
+        domains = [self.objects_of(_type_name(p.type)) for p in params]
+        found = self._grounded[action_name] = tuple(self._build(action_name, tuple(values))
+                                                    for values in itertools.product(*domains))
         return found
+
+    def instance(self, action_name: str, args: tuple[str, ...]) -> GroundAction:
+        """One ground action, ``name(args)``, built alone (nothing else is grounded);
+        ``ValueError`` names a wrong arity, an unknown object or a wrong type."""
+        if action_name not in self.actions:
+            raise ValueError(f"unknown action {action_name!r}")
+        params = list(self.actions[action_name].parameters)
+        if len(args) != len(params):
+            raise ValueError(f"{action_name} takes {len(params)} argument(s), got {len(args)}")
+        for arg, p in zip(args, params):
+            type_name = _type_name(p.type)
+            if arg not in self.objects:
+                raise ValueError(f"unknown object {arg!r}")
+            if arg not in self.objects_of(type_name):
+                raise ValueError(f"{arg!r} is not of type {type_name} (parameter ?{p.name} of {action_name})")
+        return self._build(action_name, tuple(args))
+
+    def _build(self, action_name: str, values: tuple[str, ...]) -> GroundAction:
+        action = self.actions[action_name]
+        binding = {p.name: v for p, v in zip(action.parameters, values)}
+        try:
+            pre = self._compile_all(action.preconditions, binding)
+            add, delete = [], []
+            for effect in action.effects:
+                if not effect.value.is_bool_constant():
+                    raise ValueError(f"unsupported effect {effect}")
+                test = self._compile(effect.condition, binding) if effect.is_conditional() else _always
+                target = add if effect.value.is_true() else delete
+                target.append((test, self._atom_of(effect.fluent, binding)))
+        except (ValueError, KeyError) as error:
+            raise UnsupportedInput(self.domain_file, f"action {action_name}", f"unsupported PDDL: {error}") from None
+        conditional = any(e.is_conditional() for e in action.effects)
+        return GroundAction(action_name, values, pre, tuple(add), tuple(delete), conditional)
 
     def precondition_dnf(self, action_name: str, args: tuple[str, ...]) -> list[tuple[frozenset[str], frozenset[str]]]:
         """The ground precondition as a disjunction of (positive, negative) atom sets."""

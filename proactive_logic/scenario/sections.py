@@ -13,7 +13,7 @@ from ..model.atoms import Condition, Effect, Pattern, parse_literal, split_atom
 from ..model.des_change import DesChange
 from ..errors import ModelError
 from ..model.system import Atoms, Goal, Literal
-from ..vocabulary import Mode, words
+from ..vocabulary import Mode, RecognitionMethod, words
 from .pddl import PddlModel
 from .reader import Reader
 from .spec import (
@@ -94,6 +94,7 @@ def build(data: dict, file: Path) -> Scenario:
         states=states,
         runs=_runs(r, top, states),
         des_change=_des_change(r, top),
+        recognition=_recognition(r, top),
         ignorable=_ignorable(r, top, schemes),
         initial=initial,
     )
@@ -295,7 +296,7 @@ def _runs(r: Reader, top: dict, states: dict[str, Atoms]) -> tuple[ObservedRun, 
 def _des_change(r: Reader, top: dict) -> DesChange:
     des_change = DesChange()
     if "hirr" in top:
-        h = r.table(top["hirr"], "hirr", {"des_change", "effect"})
+        h = r.table(top["hirr"], "hirr", {"des_change", "effect", "method"})
         try:
             des_change = DesChange(
                 r.string(h.get("des_change", "clamp"), "hirr.des_change"), r.degree(h.get("effect", "1/2"), "hirr.effect")
@@ -316,3 +317,10 @@ def _ignorable(r: Reader, top: dict, schemes: tuple[SchemeSpec, ...]) -> tuple[s
                                                      f"{', '.join(known)})")
             ignorable.append(name)
     return tuple(ignorable)
+
+
+def _recognition(r: Reader, top: dict) -> RecognitionMethod:
+    method = r.string(top.get("hirr", {}).get("method", RecognitionMethod.SHORTEST_PLAN), "hirr.method")
+    if method not in tuple(RecognitionMethod):
+        raise r.fail("hirr.method", f"expected one of {words(RecognitionMethod)}, got {method!r}")
+    return RecognitionMethod(method)

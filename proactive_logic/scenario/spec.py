@@ -18,6 +18,7 @@ from ..model.des_change import DesChange
 from ..errors import InputError, ModelError
 from ..model.system import Atoms, Goal
 from ..model.atoms import Condition, Effect, ground_text, split_atom
+from ..vocabulary import RecognitionMethod
 from .pddl import PddlModel
 
 FORMAT = "proactive-logic/scenario@1"
@@ -116,6 +117,7 @@ class Scenario:
     runs: tuple[ObservedRun, ...]
     des_change: DesChange
     ignorable: tuple[str, ...] = ()
+    recognition: RecognitionMethod = RecognitionMethod.SHORTEST_PLAN
     initial: str | None = None
     """The name of the state given as ``init = true`` (the PDDL problem's initial state)."""
     """Communications the human may ignore in the closed loop: scheme names, and

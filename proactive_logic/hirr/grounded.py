@@ -1,0 +1,277 @@
+"""Ground a PDDL task once (Fast Downward's translator, in-process) and answer
+many exact optimal-cost queries ``(state, goal)`` by in-process search.
+
+Public API::
+
+    ground_task(domain, problem, actions=None, extra_atoms=()) -> GroundTask
+    Unsupported, UngroundedAtom
+
+Query-state semantics (closed world over the task's atoms):
+
+* atoms of the task (``task.atoms``) are true iff listed in the state;
+* atoms of *static* predicates (changed by no action of the domain and not
+  mentioned in ``extra_atoms``) were compiled away by the grounder using the
+  problem's init: they are always as in init.  A state listing a static atom
+  that is false in init raises ``ValueError``; omitting a true one is ignored;
+* atoms of predicates unknown to the domain (e.g. a ``time(3)`` clock) cannot
+  influence any action and are ignored (a goal on them is decided by the state);
+* an atom of a fluent predicate that is not in ``task.atoms`` was not relaxed
+  reachable from ``init ∪ extra_atoms`` -> ``UngroundedAtom`` (the grounding
+  would be unsound for that state; pass it in ``extra_atoms``).
+
+Soundness of ``extra_atoms``: see ``fd_grounder``; every state whose atoms lie
+in the relaxed closure of ``init ∪ extra_atoms`` has all its successors,
+recursively, covered by the ground actions.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+from typing import Iterable, Literal
+
+from .atom_text import normalize_atom, parse_atom
+from .fd_translate import RawGrounding, Unsupported, ground_with_fd
+
+__all__ = ["GroundTask", "GroundOp", "Effect", "PlanAnswer", "ground_task",
+           "Unsupported", "UngroundedAtom", "from_raw", "mask_of"]
+
+
+class UngroundedAtom(ValueError):
+    """A query mentions a fluent atom outside the grounded (reachable) atoms."""
+
+
+def mask_of(indices: Iterable[int]) -> int:
+    """Bitset with the given atom indices set."""
+    m = 0
+    for i in indices:
+        m |= 1 << i
+    return m
+
+
+@dataclass(frozen=True)
+class Effect:
+    """A (possibly conditional) effect, stored as atom-index tuples.
+
+    ``cond_pos``/``cond_neg``/``add``/``delete`` are the bitmask views
+    (computed lazily: with 10^5 atoms every mask is a ~12 KB int, so the
+    search works on a compact re-indexed copy instead)."""
+    cond_pos_atoms: tuple[int, ...]
+    cond_neg_atoms: tuple[int, ...]
+    add_atoms: tuple[int, ...]
+    delete_atoms: tuple[int, ...]
+
+    @cached_property
+    def cond_pos(self) -> int:
+        return mask_of(self.cond_pos_atoms)
+
+    @cached_property
+    def cond_neg(self) -> int:
+        return mask_of(self.cond_neg_atoms)
+
+    @cached_property
+    def add(self) -> int:
+        return mask_of(self.add_atoms)
+
+    @cached_property
+    def delete(self) -> int:
+        return mask_of(self.delete_atoms)
+
+    @property
+    def conditional(self) -> bool:
+        return bool(self.cond_pos_atoms or self.cond_neg_atoms)
+
+
+@dataclass(frozen=True)
+class GroundOp:
+    """A ground action.  ``pre_pos``/``pre_neg`` are bitmasks (Python ints over
+    ``GroundTask.atoms``), computed lazily from the index tuples.  ``effects``
+    lists every effect (unconditional ones have empty conditions).
+    Semantics: conditions read the old state; deletes, then adds (add wins).
+    """
+    name: str
+    cost: int
+    pre_pos_atoms: tuple[int, ...]
+    pre_neg_atoms: tuple[int, ...]
+    effects: tuple[Effect, ...]
+
+    @cached_property
+    def pre_pos(self) -> int:
+        return mask_of(self.pre_pos_atoms)
+
+    @cached_property
+    def pre_neg(self) -> int:
+        return mask_of(self.pre_neg_atoms)
+
+    def touched_atoms(self) -> set[int]:
+        """Every atom some effect of this op may change."""
+        return {i for e in self.effects for i in e.add_atoms + e.delete_atoms}
+
+    def read_atoms(self) -> set[int]:
+        """Every atom the precondition or an effect condition reads."""
+        out = set(self.pre_pos_atoms) | set(self.pre_neg_atoms)
+        for e in self.effects:
+            out.update(e.cond_pos_atoms)
+            out.update(e.cond_neg_atoms)
+        return out
+
+
+@dataclass(frozen=True, eq=False)
+class GroundTask:
+    """The grounded task.  Atoms are ``"pred(a,b)"`` strings, lowercase."""
+    atoms: tuple[str, ...]
+    actions: tuple[GroundOp, ...]
+    init: frozenset[str]                 # fluent atoms true in the problem's init
+    static_true: frozenset[str]          # static atoms (compiled away) true in init
+    fluent_predicates: frozenset[str]
+    predicates: frozenset[str]
+    metric: bool                         # (:metric minimize (total-cost)) present
+    atom_index: dict[str, int] = field(repr=False)
+    touching: tuple[tuple[int, ...], ...] = field(repr=False)  # atom -> ops changing it
+    ops_by_name: dict[str, tuple[int, ...]] = field(repr=False)
+
+    @property
+    def init_mask(self) -> int:
+        return self.encode_state(self.init)
+
+    def full_state(self, state: Iterable[str]) -> frozenset[str]:
+        """The state plus the static atoms true in init (for external planners)."""
+        return frozenset(normalize_atom(a) for a in state) | self.static_true
+
+    def encode_state(self, state: Iterable[str]) -> int:
+        """Bitset of a query state (see module docstring for the rules)."""
+        return mask_of(self.state_indices(state))
+
+    def state_indices(self, state: Iterable[str]) -> list[int]:
+        """Atom indices of a query state (see module docstring for the rules)."""
+        bits = []
+        idx = self.atom_index
+        missing = []
+        for raw in state:
+            a = raw if raw in idx else normalize_atom(raw)
+            i = idx.get(a)
+            if i is not None:
+                bits.append(i)
+                continue
+            pred = parse_atom(a)[0]
+            if pred not in self.predicates or a in self.static_true:
+                continue
+            if pred in self.fluent_predicates:
+                missing.append(a)
+            else:
+                raise ValueError("static atom %s is false in the problem's init; "
+                                 "pass it in extra_atoms to make %s fluent" % (a, pred))
+        if missing:
+            raise UngroundedAtom("atoms not relaxed-reachable from init ∪ extra_atoms: %s"
+                                 % sorted(missing))
+        return bits
+
+    def encode_goal(self, goal_pos: Iterable[str], goal_neg: Iterable[str],
+                    state: frozenset[str]) -> tuple[int, int] | None:
+        """Goal bitsets, or None when the goal is unreachable for static reasons."""
+        g = self.goal_indices(goal_pos, goal_neg, state)
+        return None if g is None else (mask_of(g[0]), mask_of(g[1]))
+
+    def goal_indices(self, goal_pos: Iterable[str], goal_neg: Iterable[str],
+                     state: frozenset[str]) -> tuple[list[int], list[int]] | None:
+        """Goal atom indices (pos, neg), or None if statically unreachable."""
+        gp: list[int] = []
+        gn: list[int] = []
+        st = {normalize_atom(a) for a in state}
+        for raw in goal_pos:
+            a = normalize_atom(raw)
+            i = self.atom_index.get(a)
+            if i is not None:
+                gp.append(i)
+                continue
+            holds = self._constant_truth(a, st)
+            if not holds:
+                return None
+        for raw in goal_neg:
+            a = normalize_atom(raw)
+            i = self.atom_index.get(a)
+            if i is not None:
+                gn.append(i)
+                continue
+            if self._constant_truth(a, st):
+                return None
+        return gp, gn
+
+    def _constant_truth(self, a: str, state: set[str]) -> bool:
+        """Truth of an atom no ground action can change (outside ``atoms``)."""
+        pred = parse_atom(a)[0]
+        if pred not in self.predicates:
+            return a in state
+        if pred in self.fluent_predicates:
+            return False        # unreachable fluent atom: never true
+        return a in self.static_true
+
+    def decode(self, bits: int) -> frozenset[str]:
+        """Atoms of a bitset."""
+        return frozenset(self.atoms[i] for i in bit_indices(bits))
+
+
+@dataclass(frozen=True)
+class PlanAnswer:
+    """Result of an exact optimal search."""
+    status: Literal["solved", "unsolvable", "budget"]
+    cost: int | None
+    plan: tuple[str, ...] | None
+    expanded: int
+    seconds: float
+
+
+def bit_indices(bits: int) -> list[int]:
+    """Indices of the set bits of ``bits`` (cost: one step per set bit)."""
+    out = []
+    while bits:
+        low = bits & -bits
+        out.append(low.bit_length() - 1)
+        bits ^= low
+    return out
+
+
+def from_raw(raw: RawGrounding) -> GroundTask:
+    """Wrap FD's ground output (already atom-indexed) into a GroundTask."""
+    atoms = raw.fluent_atoms
+    ops = []
+    for ra in raw.actions:
+        pre_pos = tuple(sorted({i for i, neg in ra.pre if not neg}))
+        pre_neg = tuple(sorted({i for i, neg in ra.pre if neg}))
+        if set(pre_pos) & set(pre_neg):
+            continue
+        grouped: dict[tuple, tuple[list[int], list[int]]] = {}
+        for cond, atom, is_del in ra.effects:
+            cp = tuple(sorted({i for i, neg in cond if not neg}))
+            cn = tuple(sorted({i for i, neg in cond if neg}))
+            if set(cp) & set(cn):
+                continue
+            grouped.setdefault((cp, cn), ([], []))[1 if is_del else 0].append(atom)
+        effects = tuple(Effect(cp, cn, tuple(ad), tuple(de)) for (cp, cn), (ad, de) in grouped.items())
+        ops.append(GroundOp(ra.name, ra.cost, pre_pos, pre_neg, effects))
+    touching: list[list[int]] = [[] for _ in atoms]
+    by_name: dict[str, list[int]] = {}
+    for k, op in enumerate(ops):
+        by_name.setdefault(op.name, []).append(k)
+        for i in op.touched_atoms():
+            touching[i].append(k)
+    return GroundTask(
+        atoms=atoms, actions=tuple(ops), init=raw.init, static_true=raw.static_true,
+        fluent_predicates=raw.fluent_predicates, predicates=raw.predicates,
+        metric=raw.metric, atom_index={a: i for i, a in enumerate(atoms)},
+        touching=tuple(tuple(t) for t in touching),
+        ops_by_name={n: tuple(v) for n, v in by_name.items()})
+
+
+def ground_task(domain: str | Path, problem: str | Path,
+                actions: Iterable[str] | None = None,
+                extra_atoms: Iterable[str] = ()) -> GroundTask:
+    """Ground once with Fast Downward's translator (in-process).
+
+    ``actions``: restrict to these PDDL action schema names (None = all).
+    ``extra_atoms``: atoms query states may contain beyond init; grounding is
+    relaxed-reachable from ``init ∪ extra_atoms`` and their predicates are
+    kept fluent.  Raises ``Unsupported`` for derived predicates/axioms.
+    """
+    extra = tuple(normalize_atom(a) for a in extra_atoms)
+    return from_raw(ground_with_fd(domain, problem, actions, extra))

@@ -1,0 +1,119 @@
+"""Probabilistic plan recognition from cost differences (Ramírez and Geffner 2010,
+"Probabilistic plan recognition using off-the-shelf classical planners").
+
+The observations ``O`` are an ordered subsequence of the human's plan, with
+gaps.  For each goal G the planner finds ``c(G, O)``, the cheapest plan to G
+that embeds O in order, and ``c(G, not O)``, the cheapest that does not (the
+observations are compiled into the search: :mod:`.cost_difference`).  Then
+
+    Delta(G) = c(G, O) - c(G, not O)
+    P(O | G) = 1 / (1 + exp(beta * Delta(G)))
+    P(G | O) = P(O | G) P(G) / sum over goals
+
+with uniform priors ``P(G)`` unless given.  Infinite costs: no plan embeds O
+(``c(G, O)`` infinite) gives ``P(O | G) = 0``; every plan embeds O
+(``c(G, not O)`` infinite) gives ``P(O | G) = 1``; no plan at all gives 0.
+``Delta`` is reported only when both costs are finite (else ``null``).
+
+Exactness: the ranking is decided on exact values, never on floats.  With
+uniform priors the most likely goals are those of least ``Delta`` (an
+infinite cost placed as above).  With priors, ``P(O | G) P(G)`` are compared
+in 60-digit decimal arithmetic (``exp`` is transcendental, so two different
+exact values never meet there in practice).  The posterior printed is a
+decimal string, the one place of the toolkit where a probability is rounded.
+"""
+
+from __future__ import annotations
+
+import decimal
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Sequence
+
+from ..model.system import Atoms, Goal
+from ..vocabulary import RecognitionMethod
+from .planner import Planner
+
+PRECISION = 60
+SHOWN = 12  # decimal places of the printed posterior
+
+
+@dataclass(frozen=True)
+class GoalEvidence:
+    goal: str
+    cost_with: int | None      # c(G, O); None: no plan embeds the observations
+    cost_without: int | None   # c(G, not O); None: every plan embeds them
+
+    @property
+    def delta(self) -> int | None:
+        if self.cost_with is None or self.cost_without is None:
+            return None
+        return self.cost_with - self.cost_without
+
+    def rank(self) -> tuple[int, int]:
+        """An exact order key, smaller is more likely: (class, Delta)."""
+        if self.cost_with is None:
+            return (2, 0)           # P(O | G) = 0
+        if self.cost_without is None:
+            return (0, 0)           # P(O | G) = 1
+        return (1, self.delta)      # 1 / (1 + exp(beta Delta)), decreasing in Delta
+
+    def likelihood(self, beta: Fraction, context: decimal.Context) -> decimal.Decimal:
+        kind, delta = self.rank()
+        if kind == 2:
+            return decimal.Decimal(0)
+        if kind == 0:
+            return decimal.Decimal(1)
+        exponent = context.multiply(_decimal(beta, context), decimal.Decimal(delta))
+        return context.divide(decimal.Decimal(1), context.add(decimal.Decimal(1), context.exp(exponent)))
+
+
+@dataclass(frozen=True)
+class CostDifferenceRecognition:
+    evidence: tuple[GoalEvidence, ...]
+    posterior: dict[str, decimal.Decimal]
+    most_likely: tuple[str, ...]
+    beta: Fraction
+
+    @property
+    def intention(self) -> str | None:
+        return self.most_likely[0] if len(self.most_likely) == 1 else None
+
+    def to_json(self) -> dict:
+        quantum = decimal.Decimal(1).scaleb(-SHOWN)
+        return {
+            "method": RecognitionMethod.COST_DIFFERENCE,
+            "beta": str(self.beta),
+            "costs": {e.goal: {"with_observations": e.cost_with, "without_observations": e.cost_without}
+                      for e in self.evidence},
+            "cost_difference": {e.goal: e.delta for e in self.evidence},
+            "posterior": {g: str(p.quantize(quantum)) for g, p in self.posterior.items()},
+            "most_likely": list(self.most_likely),
+            "intention": self.intention,
+        }
+
+
+def _decimal(value: Fraction, context: decimal.Context) -> decimal.Decimal:
+    return context.divide(decimal.Decimal(value.numerator), decimal.Decimal(value.denominator))
+
+
+def cost_difference_recognition(planner: Planner, goals: Sequence[Goal], state: Atoms, observations: Sequence[str],
+                                beta: Fraction = Fraction(1),
+                                priors: dict[str, Fraction] | None = None) -> CostDifferenceRecognition:
+    evidence = []
+    for goal in goals:
+        with_o, without_o = planner.costs_with_and_without(state, goal, observations)
+        evidence.append(GoalEvidence(goal.name, with_o, without_o))
+    context = decimal.Context(prec=PRECISION)
+    prior = priors or {g.name: Fraction(1, len(goals)) for g in goals}
+    weights = {e.goal: context.multiply(e.likelihood(beta, context), _decimal(prior[e.goal], context)) for e in evidence}
+    total = sum(weights.values(), decimal.Decimal(0))
+    posterior = {g: (context.divide(w, total) if total else decimal.Decimal(0)) for g, w in weights.items()}
+    if priors is None:  # exact: the least Delta
+        possible = [e for e in evidence if e.rank()[0] < 2]
+        best = min((e.rank() for e in possible), default=None)
+        most_likely = tuple(e.goal for e in possible if e.rank() == best)
+    else:
+        top = max(weights.values(), default=decimal.Decimal(0))
+        most_likely = tuple(g for g, w in weights.items() if w == top and w > 0)
+    return CostDifferenceRecognition(tuple(evidence), posterior, most_likely, beta)
