@@ -47,7 +47,7 @@ def with_atoms(system: ExplicitSystem, seed: int) -> ExplicitSystem:
     for name, s in system.states.items():
         atoms = {a for a in ("p", "q") if rng.random() < 0.33}
         states[name] = ExplicitState(name, frozenset(atoms), s.des)
-    return ExplicitSystem(states, system.free_run, system.action_map, horizon=1)
+    return ExplicitSystem(states, system.free_run, system.action_map, lookahead=1)
 
 
 def timed(fn, repeat: int):

@@ -57,7 +57,7 @@ def layered_system(states: int, branching: int, actions: int, layers: int, seed:
                 if rng.random() < 0.5:
                     mapping[n] = frozenset(rng.sample(layer, min(rng.randint(1, 2), width)))
         action_map[f"a{a:02d}"] = mapping
-    return ExplicitSystem(table, free_run, action_map, horizon=0)
+    return ExplicitSystem(table, free_run, action_map, lookahead=0)
 
 
 def time_memoised(system: ExplicitSystem, state: str, horizon: int, repeat: int) -> tuple[float, object]:

@@ -27,3 +27,12 @@ def hiking_pipeline(hiking):
     from proactive_logic.pipeline.decision import Pipeline
 
     return Pipeline(hiking.scenario, hiking.system)
+
+
+SLOW_FIRST = ("test_proofs.py::test_each_theorem_at_the_full_bound", "test_concurrency.py", "test_engines.py::test_",
+              "test_check.py::test_both_checkers", "test_engine.py::test_engine_equals", "test_planning.py::test_in_process")
+
+
+def pytest_collection_modifyitems(items):
+    """The long tests first, so that the two workers (pytest-xdist) end together."""
+    items.sort(key=lambda item: not any(mark in item.nodeid for mark in SLOW_FIRST))

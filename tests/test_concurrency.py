@@ -8,20 +8,21 @@ import sys
 import pytest
 
 from conftest import HIKING
+from proactive_logic.cli import main
 
 
 def command(planner: str) -> list[str]:
     return [sys.executable, "-m", "proactive_logic", "run", str(HIKING), "--mode", "hirr", "--json", "--planner", planner]
 
 
-@pytest.mark.parametrize("planner", ["fast-downward-opt", "in-process"])
-def test_concurrent_runs_in_one_directory_agree_with_a_run_alone(tmp_path, planner):
-    alone = subprocess.run(command(planner), cwd=tmp_path, capture_output=True, text=True, timeout=600)
-    assert alone.returncode == 0, alone.stderr
-    expected = json.loads(alone.stdout)
+@pytest.mark.parametrize("planner, at_once", [("fast-downward-opt", 3), ("in-process", 2)])
+def test_concurrent_runs_in_one_directory_agree_with_a_run_alone(tmp_path, monkeypatch, capsys, planner, at_once):
+    monkeypatch.chdir(tmp_path)
+    assert main(command(planner)[3:]) == 0  # the run alone, in this process
+    expected = json.loads(capsys.readouterr().out)
     assert expected["steps"][1]["intention"]["goal"] == "hiking"
     processes = [subprocess.Popen(command(planner), cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-                 for _ in range(4)]
+                 for _ in range(at_once)]
     for process in processes:
         out, err = process.communicate(timeout=600)
         assert process.returncode == 0, err

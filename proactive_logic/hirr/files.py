@@ -173,7 +173,7 @@ def recognize_files(domain: str, problem: str, goals_file: str, observations: st
                     planner_name: str, timeout: float, method: str = RecognitionMethod.SHORTEST_PLAN,
                     beta: Fraction = Fraction(1), priors_file: str | None = None) -> dict:
     """``proactive recognize``: the JSON document (see the README)."""
-    pddl = PddlModel(Path(domain), Path(problem))
+    pddl = PddlModel.load(Path(domain), Path(problem))
     goals = read_goals(goals_file, pddl)
     planner = Planner(pddl, tuple(pddl.actions), planner_name, timeout)
     if RecognitionMethod(method) is RecognitionMethod.COST_DIFFERENCE:

@@ -129,6 +129,7 @@ class GroundTask:
     atom_index: dict[str, int] = field(repr=False)
     touching: tuple[tuple[int, ...], ...] = field(repr=False)  # atom -> ops changing it
     ops_by_name: dict[str, tuple[int, ...]] = field(repr=False)
+    compiled: dict = field(default_factory=dict, repr=False)  # search structures per goal (search.compile_for)
 
     @property
     def init_mask(self) -> int:

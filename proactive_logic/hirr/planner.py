@@ -30,6 +30,7 @@ Cache
 from __future__ import annotations
 
 import os
+import sys
 import tempfile
 import time
 from contextlib import contextmanager
@@ -153,7 +154,8 @@ class Planner:
                 answers = []
                 for search in (cost_with_observations, cost_without_observations):
                     left = self.timeout - (time.perf_counter() - start)
-                    answer = search(task, pddl_state, pos, neg, tuple(observations), self.node_budget, max(left, 0.0))
+                    # no node budget: there is no Fast Downward to hand these searches to, only the time limit
+                    answer = search(task, pddl_state, pos, neg, tuple(observations), sys.maxsize, max(left, 0.0))
                     self.stats.searches += 1
                     answers.append(self._exact(answer, goal, start))
                 found = self._cache[key] = tuple(answers)

@@ -24,7 +24,6 @@ from __future__ import annotations
 import heapq
 import time
 from collections import deque
-from functools import lru_cache
 from typing import Iterable
 
 from .atom_text import normalize_atom
@@ -125,16 +124,19 @@ class _Compiled:
         return m
 
 
-@lru_cache(maxsize=_CACHE_SIZE)
-def _compiled_cached(task: GroundTask, goal_atoms: frozenset[int],
-                     forced: tuple[int, ...]) -> _Compiled:
-    return _Compiled(task, goal_atoms, forced)
-
-
 def compile_for(task: GroundTask, goal_atoms: frozenset[int],
                 forced: tuple[int, ...] = ()) -> _Compiled:
-    """Cached per (task, goal atoms, forced ops) successor structure."""
-    return _compiled_cached(task, goal_atoms, forced)
+    """The successor structure for (goal atoms, forced ops), kept on the task
+    itself (the last ``_CACHE_SIZE``): it goes when the task goes."""
+    cache = task.compiled
+    key = (goal_atoms, forced)
+    found = cache.pop(key, None)
+    if found is None:
+        found = _Compiled(task, goal_atoms, forced)
+        while len(cache) >= _CACHE_SIZE:
+            cache.pop(next(iter(cache)))
+    cache[key] = found  # most recently used last
+    return found
 
 
 def _successors(s: int, comp: _Compiled):
@@ -189,7 +191,10 @@ def solve(task: GroundTask, state: Iterable[str], goal_pos: Iterable[str],
     start = comp.project(start_idx)
     gp, gn = comp.project(goal[0]), comp.project(goal[1])
     m = len(obs_ids)
-    if obs_mode is None or (obs_mode == "not_obs" and m == 0):
+    if obs_mode == "not_obs" and m == 0:
+        # every plan embeds the empty sequence: no plan avoids it
+        return PlanAnswer("unsolvable", None, None, 0, time.perf_counter() - t0)
+    if obs_mode is None:
         return _run(task, comp, start, gp, gn, None, None, node_budget, time_budget, t0)
     if obs_mode == "obs" and m == 0:
         return _run(task, comp, start, gp, gn, None, None, node_budget, time_budget, t0)

@@ -10,6 +10,7 @@ an error naming the file and the action.
 
 from __future__ import annotations
 
+import hashlib
 import itertools
 import re
 from dataclasses import dataclass
@@ -20,6 +21,7 @@ from ..errors import InputError, UnsupportedInput
 from ..model.atoms import ground_text, split_atom
 
 StateTest = Callable[[frozenset[str]], bool]
+_LOADED: dict[tuple[str, str, str, str], "PddlModel"] = {}
 
 
 @dataclass(frozen=True)
@@ -115,15 +117,35 @@ class PddlModel:
             costs[action.name] = int(number)
         return costs
 
+    @classmethod
+    def load(cls, domain: Path, problem: Path) -> "PddlModel":
+        """A parsed domain and problem, read once per process for the same files
+        with the same content (the cache is keyed by both files' bytes)."""
+        if not (Path(domain).is_file() and Path(problem).is_file()):
+            return cls(domain, problem)  # the constructor says what is wrong with the files
+        try:
+            key = (str(Path(domain).resolve()), str(Path(problem).resolve()),
+                   hashlib.sha256(Path(domain).read_bytes()).hexdigest(),
+                   hashlib.sha256(Path(problem).read_bytes()).hexdigest())
+        except OSError:
+            return cls(domain, problem)  # the constructor says what is wrong with the files
+        found = _LOADED.get(key)
+        if found is None:
+            found = _LOADED[key] = cls(domain, problem)
+            while len(_LOADED) > 16:
+                _LOADED.pop(next(iter(_LOADED)))
+        return found
+
     def _parse(self, reader_cls, domain: Path, problem: Path):
         try:
-            reader_cls().parse_problem(str(domain))
-        except Exception as error:  # the reader raises many kinds; report them as input errors
-            raise self._error(self.domain_file, error) from None
-        try:
             return reader_cls().parse_problem(str(domain), str(problem))
+        except Exception as error:  # the reader raises many kinds; report them as input errors
+            combined = error
+        try:  # which file is at fault: the domain alone?
+            reader_cls().parse_problem(str(domain))
         except Exception as error:
-            raise self._error(self.problem_file, error) from None
+            raise self._error(self.domain_file, error) from None
+        raise self._error(self.problem_file, combined) from None
 
     @staticmethod
     def _error(file: str, error: Exception) -> InputError:

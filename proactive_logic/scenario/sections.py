@@ -67,7 +67,7 @@ def build(data: dict, file: Path) -> Scenario:
         raise r.fail("format", f"expected {FORMAT!r}, got {top['format']!r}")
     directory = file.parent
     # _load_toml has made both paths relative to the file that names them
-    pddl = PddlModel(Path(r.string(top["domain"], "domain")), Path(r.string(top["problem"], "problem")))
+    pddl = PddlModel.load(Path(r.string(top["domain"], "domain")), Path(r.string(top["problem"], "problem")))
     lookahead = r.integer(top["lookahead"], lookahead_key, minimum=0)
     human, robot = _agents(r, top, pddl)
     clock = _clock(r, top, pddl)

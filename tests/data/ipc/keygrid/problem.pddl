@@ -1,0 +1,5 @@
+(define (problem kg) (:domain keygrid)
+ (:objects x0y0 x0y1 x0y2 x0y3 x1y0 x1y1 x1y2 x1y3 x2y0 x2y1 x2y2 x2y3 x3y0 x3y1 x3y2 x3y3 - cell k1 k2 - key)
+ (:init (at x0y0) (= (total-cost) 0) (adj x0y0 x1y0) (adj x0y0 x0y1) (adj x0y1 x1y1) (adj x0y1 x0y2) (adj x0y1 x0y0) (adj x0y2 x1y2) (adj x0y2 x0y3) (adj x0y2 x0y1) (adj x0y3 x1y3) (adj x0y3 x0y2) (adj x1y0 x2y0) (adj x1y0 x0y0) (adj x1y0 x1y1) (adj x1y1 x2y1) (adj x1y1 x0y1) (adj x1y1 x1y2) (adj x1y1 x1y0) (adj x1y2 x2y2) (adj x1y2 x0y2) (adj x1y2 x1y3) (adj x1y2 x1y1) (adj x1y3 x2y3) (adj x1y3 x0y3) (adj x1y3 x1y2) (adj x2y0 x3y0) (adj x2y0 x1y0) (adj x2y0 x2y1) (adj x2y1 x3y1) (adj x2y1 x1y1) (adj x2y1 x2y2) (adj x2y1 x2y0) (adj x2y2 x3y2) (adj x2y2 x1y2) (adj x2y2 x2y3) (adj x2y2 x2y1) (adj x2y3 x3y3) (adj x2y3 x1y3) (adj x2y3 x2y2) (adj x3y0 x2y0) (adj x3y0 x3y1) (adj x3y1 x2y1) (adj x3y1 x3y2) (adj x3y1 x3y0) (adj x3y2 x2y2) (adj x3y2 x3y3) (adj x3y2 x3y1) (adj x3y3 x2y3) (adj x3y3 x3y2) (locked x3y3) (opens k1 x3y3) (locked x0y3) (opens k2 x0y3) (key-at k1 x2y0) (key-at k2 x1y2) (gem-at x3y3) (gem-at x0y3) (gem-at x3y0))
+ (:goal (got-gem x3y3))
+ (:metric minimize (total-cost)))
