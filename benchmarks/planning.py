@@ -534,7 +534,7 @@ def main(argv=None) -> int:
     except ValueError:
         args.scenario_rel = args.scenario
     started = time.perf_counter()
-    print(f"# Planning benchmark: in-process vs fast-downward-opt\n")
+    print("# Planning benchmark: in-process vs fast-downward-opt\n")
     print(f"python {sys.version.split()[0]}, {os.cpu_count()} cores, load average at start {load_average()}; "
           f"runs {args.runs}{' (quick)' if args.quick else ''}; times: median (min-max).\n", flush=True)
     with tempfile.TemporaryDirectory(prefix="planning-bench-") as tmp:
