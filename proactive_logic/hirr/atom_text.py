@@ -1,34 +1,28 @@
-"""Ground-atom and ground-action name formatting and parsing.
+"""Atom and action names between Fast Downward's text and ours.
 
-One job: convert between the textual form used by the public API
-(``"pred(a,b)"`` / ``"pred"``) and (predicate, args) tuples.
+Ours is :func:`proactive_logic.model.atoms.ground_text` (``pred(a,b)``,
+lowercase, as unified-planning and the scenarios write them); Fast Downward
+names an action ``(move a b)``.
 """
 from __future__ import annotations
 
+from ..model.atoms import ground_text, split_atom
+
 
 def format_atom(predicate: str, args: tuple[str, ...] | list[str]) -> str:
-    """Return ``"pred(a,b)"`` (or ``"pred"`` without arguments), lowercase."""
-    predicate = predicate.lower()
-    if not args:
-        return predicate
-    return "%s(%s)" % (predicate, ",".join(a.lower() for a in args))
+    """``pred(a,b)`` (or ``pred``), lowercase."""
+    return ground_text(predicate.lower(), tuple(a.lower() for a in args))
 
 
 def parse_atom(text: str) -> tuple[str, tuple[str, ...]]:
-    """Parse ``"pred(a,b)"``, ``"pred"`` or ``"(pred a b)"`` into (pred, args)."""
+    """``pred(a,b)``, ``pred`` or ``(pred a b)`` into (pred, args), lowercase."""
     t = text.strip().lower()
     if t.startswith("(") and t.endswith(")"):
         parts = t[1:-1].split()
         if not parts:
             raise ValueError("empty atom %r" % text)
         return parts[0], tuple(parts[1:])
-    if "(" in t:
-        if not t.endswith(")"):
-            raise ValueError("malformed atom %r" % text)
-        head, rest = t.split("(", 1)
-        args = tuple(a.strip() for a in rest[:-1].split(",") if a.strip())
-        return head.strip(), args
-    return t, ()
+    return split_atom(t)
 
 
 def normalize_atom(text: str) -> str:
@@ -38,5 +32,4 @@ def normalize_atom(text: str) -> str:
 
 def fd_action_name(name: str) -> str:
     """Turn Fast Downward's ``"(move a b)"`` into ``"move(a,b)"``."""
-    pred, args = parse_atom(name)
-    return format_atom(pred, args)
+    return normalize_atom(name)

@@ -26,7 +26,6 @@ recursively, covered by the ground actions.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import cached_property
 from pathlib import Path
 from typing import Iterable, Literal
 
@@ -34,48 +33,21 @@ from .atom_text import normalize_atom, parse_atom
 from .fd_translate import RawGrounding, Unsupported, ground_with_fd
 
 __all__ = ["GroundTask", "GroundOp", "Effect", "PlanAnswer", "ground_task",
-           "Unsupported", "UngroundedAtom", "from_raw", "mask_of"]
+           "Unsupported", "UngroundedAtom", "from_raw"]
 
 
 class UngroundedAtom(ValueError):
     """A query mentions a fluent atom outside the grounded (reachable) atoms."""
 
 
-def mask_of(indices: Iterable[int]) -> int:
-    """Bitset with the given atom indices set."""
-    m = 0
-    for i in indices:
-        m |= 1 << i
-    return m
-
-
 @dataclass(frozen=True)
 class Effect:
-    """A (possibly conditional) effect, stored as atom-index tuples.
-
-    ``cond_pos``/``cond_neg``/``add``/``delete`` are the bitmask views
-    (computed lazily: with 10^5 atoms every mask is a ~12 KB int, so the
-    search works on a compact re-indexed copy instead)."""
+    """A (possibly conditional) effect, stored as atom-index tuples (the search
+    builds compact bitmasks over the atoms relevant to a goal: :mod:`.search`)."""
     cond_pos_atoms: tuple[int, ...]
     cond_neg_atoms: tuple[int, ...]
     add_atoms: tuple[int, ...]
     delete_atoms: tuple[int, ...]
-
-    @cached_property
-    def cond_pos(self) -> int:
-        return mask_of(self.cond_pos_atoms)
-
-    @cached_property
-    def cond_neg(self) -> int:
-        return mask_of(self.cond_neg_atoms)
-
-    @cached_property
-    def add(self) -> int:
-        return mask_of(self.add_atoms)
-
-    @cached_property
-    def delete(self) -> int:
-        return mask_of(self.delete_atoms)
 
     @property
     def conditional(self) -> bool:
@@ -84,8 +56,7 @@ class Effect:
 
 @dataclass(frozen=True)
 class GroundOp:
-    """A ground action.  ``pre_pos``/``pre_neg`` are bitmasks (Python ints over
-    ``GroundTask.atoms``), computed lazily from the index tuples.  ``effects``
+    """A ground action over ``GroundTask.atoms`` (indices).  ``effects``
     lists every effect (unconditional ones have empty conditions).
     Semantics: conditions read the old state; deletes, then adds (add wins).
     """
@@ -94,14 +65,6 @@ class GroundOp:
     pre_pos_atoms: tuple[int, ...]
     pre_neg_atoms: tuple[int, ...]
     effects: tuple[Effect, ...]
-
-    @cached_property
-    def pre_pos(self) -> int:
-        return mask_of(self.pre_pos_atoms)
-
-    @cached_property
-    def pre_neg(self) -> int:
-        return mask_of(self.pre_neg_atoms)
 
     def touched_atoms(self) -> set[int]:
         """Every atom some effect of this op may change."""
@@ -131,18 +94,6 @@ class GroundTask:
     ops_by_name: dict[str, tuple[int, ...]] = field(repr=False)
     compiled: dict = field(default_factory=dict, repr=False)  # search structures per goal (search.compile_for)
 
-    @property
-    def init_mask(self) -> int:
-        return self.encode_state(self.init)
-
-    def full_state(self, state: Iterable[str]) -> frozenset[str]:
-        """The state plus the static atoms true in init (for external planners)."""
-        return frozenset(normalize_atom(a) for a in state) | self.static_true
-
-    def encode_state(self, state: Iterable[str]) -> int:
-        """Bitset of a query state (see module docstring for the rules)."""
-        return mask_of(self.state_indices(state))
-
     def state_indices(self, state: Iterable[str]) -> list[int]:
         """Atom indices of a query state (see module docstring for the rules)."""
         bits = []
@@ -167,18 +118,12 @@ class GroundTask:
                                  % sorted(missing))
         return bits
 
-    def encode_goal(self, goal_pos: Iterable[str], goal_neg: Iterable[str],
-                    state: frozenset[str]) -> tuple[int, int] | None:
-        """Goal bitsets, or None when the goal is unreachable for static reasons."""
-        g = self.goal_indices(goal_pos, goal_neg, state)
-        return None if g is None else (mask_of(g[0]), mask_of(g[1]))
-
     def goal_indices(self, goal_pos: Iterable[str], goal_neg: Iterable[str],
                      state: frozenset[str]) -> tuple[list[int], list[int]] | None:
         """Goal atom indices (pos, neg), or None if statically unreachable."""
         gp: list[int] = []
         gn: list[int] = []
-        st = {normalize_atom(a) for a in state}
+        st = _Normalised(state)
         for raw in goal_pos:
             a = normalize_atom(raw)
             i = self.atom_index.get(a)
@@ -198,7 +143,7 @@ class GroundTask:
                 return None
         return gp, gn
 
-    def _constant_truth(self, a: str, state: set[str]) -> bool:
+    def _constant_truth(self, a: str, state) -> bool:
         """Truth of an atom no ground action can change (outside ``atoms``)."""
         pred = parse_atom(a)[0]
         if pred not in self.predicates:
@@ -207,9 +152,6 @@ class GroundTask:
             return False        # unreachable fluent atom: never true
         return a in self.static_true
 
-    def decode(self, bits: int) -> frozenset[str]:
-        """Atoms of a bitset."""
-        return frozenset(self.atoms[i] for i in bit_indices(bits))
 
 
 @dataclass(frozen=True)
@@ -221,15 +163,6 @@ class PlanAnswer:
     expanded: int
     seconds: float
 
-
-def bit_indices(bits: int) -> list[int]:
-    """Indices of the set bits of ``bits`` (cost: one step per set bit)."""
-    out = []
-    while bits:
-        low = bits & -bits
-        out.append(low.bit_length() - 1)
-        bits ^= low
-    return out
 
 
 def from_raw(raw: RawGrounding) -> GroundTask:
@@ -276,3 +209,16 @@ def ground_task(domain: str | Path, problem: str | Path,
     """
     extra = tuple(normalize_atom(a) for a in extra_atoms)
     return from_raw(ground_with_fd(domain, problem, actions, extra))
+
+
+class _Normalised:
+    """A query state's atoms in canonical text, computed only when an atom
+    outside the task is asked about (the common case never needs it)."""
+
+    def __init__(self, state: Iterable[str]) -> None:
+        self._state, self._atoms = state, None
+
+    def __contains__(self, atom: str) -> bool:
+        if self._atoms is None:
+            self._atoms = {normalize_atom(a) for a in self._state}
+        return atom in self._atoms

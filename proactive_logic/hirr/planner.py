@@ -113,6 +113,7 @@ class Planner:
     _task: GroundTask | None = field(default=None, repr=False)
     _extra: set = field(default_factory=set, repr=False)
     _unsupported: str | None = field(default=None, repr=False)
+    _covered: set = field(default_factory=set, repr=False)  # states the current grounding is known to cover
 
     # -- the public queries -------------------------------------------------------------
     def pddl_state(self, state: Atoms) -> Atoms:
@@ -176,6 +177,8 @@ class Planner:
         kept)."""
         if self._unsupported is not None:
             return None
+        if state in self._covered:
+            return self._task
         while self._task is None or not self._covers(self._task, state):
             new = set(state) - set(self.pddl.initial_atoms)
             if self._task is not None:
@@ -183,6 +186,7 @@ class Planner:
             if self._task is not None and new <= self._extra:
                 raise SolverError(f"planner {self.name}", f"the grounding does not cover the state {sorted(state)}")
             self._extra |= new
+            self._covered.clear()
             try:
                 self._task = ground_task(self.pddl.domain_file, self.pddl.problem_file, self.human_actions,
                                          sorted(self._extra))
@@ -192,6 +196,7 @@ class Planner:
             except Exception as error:  # the translator's parser or normaliser refused the files
                 self._unsupported = " ".join(str(error).split()) or type(error).__name__
                 return None
+        self._covered.add(state)
         return self._task
 
     @staticmethod
