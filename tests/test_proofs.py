@@ -100,3 +100,11 @@ def test_unknown_is_reported_with_its_query(tmp_path, capsys):
     (t,) = json.loads(capsys.readouterr().out)["theorems"]
     assert t["outcome"] == "unknown" and t["query"].endswith(".smt2") and t["counterexample"] is None
     assert (tmp_path / t["query"].rsplit("/", 1)[-1]).read_text().startswith("(set-logic QF_LRA)")
+
+
+def test_a_solver_that_times_out_says_unknown_not_something_else():
+    """cvc5 answers ``unknown (TIMEOUT)``: that is unknown (exit 1 with the query), never a disagreement (exit 3)."""
+    from proactive_logic.verify.prover import _verdict
+
+    assert _verdict("unknown (TIMEOUT)") == ("unknown", "TIMEOUT")
+    assert _verdict("unsat") == ("unsat", "") and _verdict("sat") == ("sat", "")

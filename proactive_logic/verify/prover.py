@@ -146,6 +146,13 @@ def _cvc5(text: str, timeout: float | None) -> str:
     return answer
 
 
+def _verdict(answer: str) -> tuple[str, str]:
+    """A solver's ``check-sat`` answer as (sat | unsat | unknown, reason): cvc5
+    may say ``unknown (TIMEOUT)``, which is unknown, never a disagreement."""
+    word, _, rest = answer.partition(" ")
+    return word, rest.strip("() ")
+
+
 def _z3(text: str, timeout: float | None) -> tuple[str, z3.ModelRef | None, str]:
     solver = z3.Solver()
     if timeout is not None:
@@ -189,13 +196,13 @@ def prove(theorem: Theorem, bound: int, max_lookahead: int, out_dir: Path, timeo
     for lookahead in lookaheads:
         text, ctx = query(theorem, bound, lookahead)
         z3_answer, model, reason = _z3(text, timeout)
-        cvc5_answer = _cvc5(text, timeout)
+        cvc5_answer, cvc5_reason = _verdict(_cvc5(text, timeout))
         if "unknown" in (z3_answer, cvc5_answer):
             out_dir.mkdir(parents=True, exist_ok=True)
             file = out_dir / f"{theorem.name}-K{lookahead}.smt2"
             file.write_text(text)
             solver = "z3" if z3_answer == "unknown" else "cvc5"
-            raise Unknown(theorem.name, solver, reason or "no reason given", file)
+            raise Unknown(theorem.name, solver, (reason if solver == "z3" else cvc5_reason) or "no reason given", file)
         if z3_answer != cvc5_answer:
             raise SolverError("prove", f"{theorem.name} at K = {lookahead}: z3 says {z3_answer}, cvc5 says {cvc5_answer}")
         if z3_answer == "sat":
