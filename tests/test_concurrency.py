@@ -18,7 +18,9 @@ def command(planner: str) -> list[str]:
 @pytest.mark.parametrize("planner, at_once", [("fast-downward-opt", 3), ("in-process", 2)])
 def test_concurrent_runs_in_one_directory_agree_with_a_run_alone(tmp_path, monkeypatch, capsys, planner, at_once):
     monkeypatch.chdir(tmp_path)
-    assert main(command(planner)[3:]) == 0  # the run alone, in this process
+    # the run alone, in this process, with the in-process planner: its answer is Fast Downward's
+    # (test_planning checks every plan cost on hiking against it), in a tenth of the time
+    assert main(command("in-process")[3:]) == 0
     expected = json.loads(capsys.readouterr().out)
     assert expected["steps"][1]["intention"]["goal"] == "hiking"
     processes = [subprocess.Popen(command(planner), cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

@@ -81,8 +81,35 @@ def test_refuted_raises_with_the_countermodel(tmp_path):
 
 
 def test_queries_are_smt_lib_for_both_solvers():
-    text, _ = query(CATALOGUE[0], 3, 1)
-    assert text.startswith("(set-logic QF_LRA)") and text.rstrip().endswith("(check-sat)")
+    """A theorem given as steps is one script: a push/pop scope per lemma, the lemmas
+    asserted, the last step checked; z3 run on the text as written says unsat to every check."""
+    import z3
+
+    theorem = CATALOGUE[0]  # degrees-in-unit-interval: the degrees' bounds, then Eq's
+    text, _ = query(theorem, 3, 1)
+    checks = text.count("(check-sat)")
+    assert text.startswith("(set-logic QF_LRA)") and text.rstrip().endswith("(pop 1)") and checks == 2 * 6 + 2 + 1
+    assert z3.Z3_eval_smtlib2_string(z3.main_ctx().ref(), text).split() == ["unsat"] * checks
+
+
+@pytest.mark.parametrize("false_step", [0, 1])
+def test_a_false_step_refutes_the_theorem(false_step, tmp_path):
+    """Splitting a property into steps keeps its meaning: a false lemma, or a false last
+    step checked with the lemmas asserted, is refuted with a countermodel that replays."""
+    import dataclasses
+
+    from proactive_logic.verify.catalogue import opp3_le_opp1_holds
+
+    def prop(ctx):
+        if ctx.lookahead == 0:
+            return []  # the empty conjunction: Opp_3 <= Opp_1 is about k >= 1
+        true, false = f"(<= 0.0 {ctx.deg(1, 'a', 1)})", f"(<= {ctx.deg(3, 'a', 1)} {ctx.deg(1, 'a', 1)})"
+        return [false, true] if false_step == 0 else [true, false]
+
+    theorem = dataclasses.replace(CATALOGUE[0], name="split", prop=prop, holds=opp3_le_opp1_holds)
+    with pytest.raises(Refuted) as caught:
+        prove(theorem, 3, 1, tmp_path)
+    assert caught.value.file.exists()
 
 
 def test_unknown_theorem(capsys):

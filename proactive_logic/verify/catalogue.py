@@ -4,7 +4,10 @@ Each theorem has a statement in words, the conventions it assumes, its scope
 (set by ``proactive prove --bound N``: every system of at most N states and
 two action schemes, every Des in [0, 1] as exact reals, the lookaheads up to
 the bound), and its expected outcome.  ``prop`` builds the property as an
-SMT-LIB term over the pool of state 0 of a symbolic system; ``holds``
+SMT-LIB term over the pool of state 0 of a symbolic system, or as a list of
+terms whose conjunction is the property: its steps, each proved in turn with
+the ones before it as lemmas (a conjunction split this way is the same
+property, and each check is far smaller for cvc5); ``holds``
 computes the same property with the reference engine, so that every
 countermodel is replayed.
 """
@@ -35,7 +38,7 @@ def _types(ctx, k):
 def bounds(ctx):
     parts = [f"(and (<= 0.0 {d}) (<= {d} 1.0))" for d in ctx.pool(ctx.lookahead)]
     eq = ctx.eq(ctx.lookahead)
-    return _and(parts + [f"(and (<= 0.0 {eq}) (<= {eq} 1.0))"])
+    return parts + [f"(and (<= 0.0 {eq}) (<= {eq} 1.0))"]  # the degrees' bounds are lemmas for Eq's
 
 
 def bounds_hold(engine, s, K):
@@ -54,7 +57,7 @@ def eq_one_holds(engine, s, K):
 
 
 def k_zero(ctx):
-    return _and([f"(= {ctx.deg(i, a, 0)} {ctx.deg(0, a, 0)})" for a in ctx.actions for i in range(1, 7)])
+    return [f"(= {ctx.deg(i, a, 0)} {ctx.deg(0, a, 0)})" for a in ctx.actions for i in range(1, 7)]
 
 
 def k_zero_holds(engine, s, K):
@@ -65,8 +68,8 @@ PAIRS = ((2, 1), (4, 3), (6, 5))
 
 
 def ordered(ctx):
-    return _and([f"(<= {ctx.deg(lo, a, k)} {ctx.deg(hi, a, k)})"
-                 for k in range(1, ctx.lookahead + 1) for a in ctx.actions for lo, hi in PAIRS])
+    return [f"(<= {ctx.deg(lo, a, k)} {ctx.deg(hi, a, k)})"
+            for k in range(1, ctx.lookahead + 1) for a in ctx.actions for lo, hi in PAIRS]
 
 
 def ordered_holds(engine, s, K):
@@ -75,8 +78,8 @@ def ordered_holds(engine, s, K):
 
 
 def equal_pairs(ctx):
-    return _and([f"(= {ctx.deg(lo, a, k)} {ctx.deg(hi, a, k)})"
-                 for k in range(1, ctx.lookahead + 1) for a in ctx.actions for lo, hi in PAIRS])
+    return [f"(= {ctx.deg(lo, a, k)} {ctx.deg(hi, a, k)})"
+            for k in range(1, ctx.lookahead + 1) for a in ctx.actions for lo, hi in PAIRS]
 
 
 def equal_pairs_holds(engine, s, K):
@@ -92,7 +95,7 @@ def now_bounded(ctx):
                 d = ctx.deg(i, a, k)
                 parts.append(f"(<= {d} (- 1.0 {ctx.des_s}))")
                 parts.append(f"(=> (= {ctx.des_s} 1.0) (= {d} 0.0))")
-    return _and(parts)
+    return parts
 
 
 def now_bounded_holds(engine, s, K):
@@ -133,7 +136,7 @@ def desirable_in_equilibrium_holds(engine, s, K):
 
 
 def opp6_le_opp5(ctx):
-    return _and([f"(<= {ctx.deg(6, a, k)} {ctx.deg(5, a, k)})" for k in range(1, ctx.lookahead + 1) for a in ctx.actions])
+    return [f"(<= {ctx.deg(6, a, k)} {ctx.deg(5, a, k)})" for k in range(1, ctx.lookahead + 1) for a in ctx.actions]
 
 
 def opp6_le_opp5_holds(engine, s, K):
@@ -142,7 +145,7 @@ def opp6_le_opp5_holds(engine, s, K):
 
 
 def opp3_le_opp1(ctx):
-    return _and([f"(<= {ctx.deg(3, a, k)} {ctx.deg(1, a, k)})" for k in range(1, ctx.lookahead + 1) for a in ctx.actions])
+    return [f"(<= {ctx.deg(3, a, k)} {ctx.deg(1, a, k)})" for k in range(1, ctx.lookahead + 1) for a in ctx.actions]
 
 
 def opp3_le_opp1_holds(engine, s, K):

@@ -42,9 +42,15 @@ class Context:
         self.encoder = SmtLibEncoder(self.system, conventions)
         self.s = 0
         self.actions = ACTIONS
+        self._names: dict[object, str] = {}  # one definition per degree and per maximum
+
+    def _named(self, key: object, term: Callable[[], str], hint: str) -> str:
+        if key not in self._names:
+            self._names[key] = self.encoder.define(term(), hint)
+        return self._names[key]
 
     def deg(self, kind: int, action: str, k: int) -> str:
-        return self.encoder.define(self.encoder.opportunity(kind, action, self.s, k)[0], "d")
+        return self._named((kind, action, k), lambda: self.encoder.opportunity(kind, action, self.s, k)[0], "d")
 
     def pool(self, lookahead: int) -> list[str]:
         out = [self.deg(0, a, 0) for a in self.actions]
@@ -54,7 +60,7 @@ class Context:
     def max_of(self, terms: list[str]) -> str:
         best = "0.0"
         for t in terms:
-            best = self.encoder.define(f"(ite (< {best} {t}) {t} {best})", "x")
+            best = self._named(("max", best, t), lambda b=best, t=t: f"(ite (< {b} {t}) {t} {b})", "x")
         return best
 
     def eq(self, lookahead: int) -> str:
@@ -79,7 +85,7 @@ class Theorem:
     statement: str
     conventions: Conventions
     expected: Outcome  # proved or refuted
-    prop: Callable[[Context], str]
+    prop: Callable[[Context], str | list[str]]  # the property, or its steps (see query)
     holds: Callable[[ReferenceEngine, str, int], bool]
     assumption: Callable[[Context], str] | None = None
     lookaheads: Lookaheads = Lookaheads.EACH
@@ -113,37 +119,78 @@ class Unknown(ProactiveError):
         return f"{self.theorem}: {self.solver} says unknown ({self.reason}); query in {self.file}"
 
 
-def query(theorem: Theorem, n: int, lookahead: int) -> tuple[str, Context]:
-    """The SMT-LIB query: the symbolic system, the definitions, the negated property."""
-    ctx = Context(n, lookahead, theorem.conventions)
+Steps = list[str]
+
+
+def steps(theorem: Theorem, ctx: Context) -> Steps:
+    """The property as the conjunction of its steps: a theorem's ``prop`` gives one
+    term or a list of them (the lemmas of the proof, in order)."""
     prop = theorem.prop(ctx)
-    lines = ["(set-logic QF_LRA)", "(set-option :produce-models true)", *ctx.system.declarations(), *ctx.encoder.lines]
-    if theorem.assumption is not None:
-        lines.append(f"(assert {theorem.assumption(ctx)})")
-    lines.append(f"(assert (not {prop}))")
-    lines.append("(check-sat)")
-    return "\n".join(lines) + "\n", ctx
+    return [prop] if isinstance(prop, str) else list(prop) or ["true"]  # no steps: the empty conjunction
 
 
-def _cvc5(text: str, timeout: float | None) -> str:
+def query(theorem: Theorem, n: int, lookahead: int) -> tuple[str, Context]:
+    """The SMT-LIB script: the symbolic system and the definitions; then each step
+    but the last (a lemma) with its negation checked in its own ``push``/``pop``
+    scope; then the lemmas asserted and the last step's negation checked.  The
+    property (the steps' conjunction) holds when every check is unsatisfiable:
+    each lemma is valid under the definitions alone, and the last step under
+    the definitions and the lemmas.  Checked one by one, cvc5 answers the
+    catalogue about five times faster than the whole conjunction at once;
+    with every lemma asserted before the next check it gains only a third."""
+    ctx = Context(n, lookahead, theorem.conventions)
+    script = Script.of(theorem, ctx)
+    return script.text(), ctx
+
+
+@dataclass(frozen=True)
+class Script:
+    """One query: a head (declarations, definitions, assumption) and the steps."""
+
+    head: str
+    steps: tuple[str, ...]
+
+    @classmethod
+    def of(cls, theorem: Theorem, ctx: Context) -> Script:
+        parts = steps(theorem, ctx)  # builds the definitions the steps use
+        lines = ["(set-logic QF_LRA)", "(set-option :produce-models true)", *ctx.system.declarations(), *ctx.encoder.lines]
+        if theorem.assumption is not None:
+            lines.append(f"(assert {theorem.assumption(ctx)})")
+        return cls("\n".join(lines) + "\n", tuple(parts))
+
+    @staticmethod
+    def check(step: str) -> str:
+        return f"(push 1)\n(assert (not {step}))\n(check-sat)\n(pop 1)\n"
+
+    def text(self) -> str:
+        *lemmas, last = self.steps
+        return (self.head + "".join(self.check(step) for step in lemmas)
+                + "".join(f"(assert {step})\n" for step in lemmas) + self.check(last))
+
+
+def _cvc5(script: Script, timeout: float | None) -> list[str]:
+    """cvc5's answer to each check of ``script``, up to the first that is not unsat."""
     import cvc5
 
     tm = cvc5.TermManager()
     solver = cvc5.Solver(tm)
+    solver.setOption("incremental", "true")
     if timeout is not None:
         solver.setOption("tlimit-per", str(int(timeout * 1000)))
     symbols = cvc5.SymbolManager(tm)
     parser = cvc5.InputParser(solver, symbols)
-    parser.setStringInput(cvc5.InputLanguage.SMT_LIB_2_6, text, "query")
-    answer = ""
+    parser.setStringInput(cvc5.InputLanguage.SMT_LIB_2_6, script.text(), "query")
+    answers: list[str] = []
     while True:
         command = parser.nextCommand()
         if command.isNull():
             break
         out = command.invoke(solver, symbols)
         if out and out.strip():
-            answer = out.strip()
-    return answer
+            answers.append(out.strip())
+            if answers[-1] != "unsat":
+                break
+    return answers
 
 
 def _verdict(answer: str) -> tuple[str, str]:
@@ -153,17 +200,33 @@ def _verdict(answer: str) -> tuple[str, str]:
     return word, rest.strip("() ")
 
 
-def _z3(text: str, timeout: float | None) -> tuple[str, z3.ModelRef | None, str]:
+def _z3(script: Script, timeout: float | None) -> tuple[list[str], z3.ModelRef | None, str]:
+    """z3's answer to each check of ``script`` (the same text, scope by scope), up to
+    the first that is not unsat, with the model when that one is sat."""
     solver = z3.Solver()
     if timeout is not None:
         solver.set("timeout", int(timeout * 1000))
-    solver.from_string(text)
-    verdict = solver.check()
-    if verdict == z3.unknown and solver.reason_unknown() in ("canceled", "interrupted from keyboard"):
-        raise KeyboardInterrupt  # z3 caught Ctrl-C itself: stop, as the user asked, not "unknown"
-    if verdict == z3.sat:
-        return "sat", solver.model(), ""
-    return str(verdict), None, solver.reason_unknown() if verdict == z3.unknown else ""
+    solver.from_string(script.head)
+    answers: list[str] = []
+    for step in script.steps:
+        solver.push()
+        solver.from_string(f"(assert (not {step}))")
+        began = time.perf_counter()
+        verdict = solver.check()
+        reason = solver.reason_unknown() if verdict == z3.unknown else ""
+        if reason == "canceled" and timeout is not None and time.perf_counter() - began >= timeout:
+            reason = "timeout"  # after push, z3's incremental solver says "canceled" when its time is up
+        elif reason in ("canceled", "interrupted from keyboard"):
+            raise KeyboardInterrupt  # z3 caught Ctrl-C itself: stop, as the user asked, not "unknown"
+        answers.append(str(verdict))
+        if verdict == z3.sat:
+            return answers, solver.model(), ""
+        if verdict == z3.unknown:
+            return answers, None, reason
+        solver.pop()
+        if len(answers) == len(script.steps) - 1:  # the lemmas, for the last step
+            solver.from_string("".join(f"(assert {lemma})\n" for lemma in script.steps[:-1]))
+    return answers, None, ""
 
 
 def _value(model: z3.ModelRef) -> Callable[[str], object]:
@@ -194,18 +257,24 @@ def prove(theorem: Theorem, bound: int, max_lookahead: int, out_dir: Path, timeo
     scope = f"N = {bound} states, K {'= 0' if theorem.lookaheads is Lookaheads.ZERO else '<= ' + str(max_lookahead)}, 2 actions"
     answers = []
     for lookahead in lookaheads:
-        text, ctx = query(theorem, bound, lookahead)
-        z3_answer, model, reason = _z3(text, timeout)
-        cvc5_answer, cvc5_reason = _verdict(_cvc5(text, timeout))
-        if "unknown" in (z3_answer, cvc5_answer):
+        ctx = Context(bound, lookahead, theorem.conventions)
+        script = Script.of(theorem, ctx)
+        z3_answers, model, reason = _z3(script, timeout)
+        cvc5_verdicts = [_verdict(a) for a in _cvc5(script, timeout)]
+        cvc5_answers = [word for word, _ in cvc5_verdicts]
+        if "unknown" in z3_answers + cvc5_answers:
             out_dir.mkdir(parents=True, exist_ok=True)
             file = out_dir / f"{theorem.name}-K{lookahead}.smt2"
-            file.write_text(text)
-            solver = "z3" if z3_answer == "unknown" else "cvc5"
+            file.write_text(script.text())
+            solver = "z3" if "unknown" in z3_answers else "cvc5"
+            cvc5_reason = cvc5_verdicts[-1][1] if cvc5_verdicts else ""
             raise Unknown(theorem.name, solver, (reason if solver == "z3" else cvc5_reason) or "no reason given", file)
-        if z3_answer != cvc5_answer:
-            raise SolverError("prove", f"{theorem.name} at K = {lookahead}: z3 says {z3_answer}, cvc5 says {cvc5_answer}")
-        if z3_answer == "sat":
+        if z3_answers != cvc5_answers:
+            step = next((i for i, (x, y) in enumerate(zip(z3_answers, cvc5_answers)) if x != y), len(z3_answers)) + 1
+            z3_answer = z3_answers[step - 1] if step <= len(z3_answers) else "-"
+            cvc5_answer = cvc5_answers[step - 1] if step <= len(cvc5_answers) else "-"
+            raise SolverError("prove", f"{theorem.name} at K = {lookahead}, step {step}: z3 says {z3_answer}, cvc5 says {cvc5_answer}")
+        if z3_answers[-1] == "sat":
             assert model is not None
             system = ctx.system.explicit(_value(model), lookahead + (1 if theorem.lookaheads is Lookaheads.PAIRS else 0))
             engine = ReferenceEngine(system, theorem.conventions)
@@ -215,7 +284,7 @@ def prove(theorem: Theorem, bound: int, max_lookahead: int, out_dir: Path, timeo
             file = out_dir / f"{theorem.name}.json"
             write_explicit_system(system, file)
             raise Refuted(theorem.name, f"{scope}, at K = {lookahead}", system, file, time.perf_counter() - start)
-        answers.append(z3_answer)
+        answers.append(z3_answers[-1])
     return Proof(theorem.name, scope, "unsat" if answers else "-", "unsat" if answers else "-", time.perf_counter() - start)
 
 
