@@ -55,6 +55,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 import ipc_instances  # noqa: E402
 from proactive_logic.hirr import planner as planner_module  # noqa: E402
 from proactive_logic.hirr.planner import FAST_DOWNWARD, IN_PROCESS, Planner  # noqa: E402
+from proactive_logic.hirr.relevance import Targets  # noqa: E402
 
 HIKING = ROOT / "examples" / "hiking"
 HAIL_PROPERTY = "!(!did(warn) U (outside(user) & current_weather(hail)))"   # warned-before-hail
@@ -399,13 +400,29 @@ def _prepare(inst):
     from proactive_logic.hirr.files import read_goals
     from proactive_logic.scenario.pddl import PddlModel
 
+    from proactive_logic.hirr.grounded import ground_task
+
     pddl = PddlModel(inst.domain, inst.problem)
     goals = read_goals(inst.goals_file, pddl)
-    planner = Planner(pddl, tuple(pddl.actions), IN_PROCESS, 300.0)
-    task = planner._grounded(planner.pddl_state(pddl.initial_atoms))
+    whole = ground_task(pddl.domain_file, pddl.problem_file)  # the task's size, unrestricted
+    planner = Planner(pddl, tuple(pddl.actions), IN_PROCESS, 300.0, goals=goals)
     best = planner.shortest_plan(pddl.initial_atoms, goals[inst.true_goal])
     ipc_instances.write_observations(inst, best.plan or (), best.cost)
-    return pddl, goals, len(task.actions), len(task.atoms)
+    return pddl, goals, len(whole.actions), len(planner._task.actions)
+
+
+def _cold_recognize(inst, obs: Path, timeout: float, answer: dict) -> float:
+    """One ``proactive recognize --method cost-difference`` process, start-up and PDDL
+    parse included (what a user waits for); its answer must be the in-process one."""
+    command = [sys.executable, "-m", "proactive_logic", "recognize", "--domain", str(inst.domain), "--problem",
+               str(inst.problem), "--goals", str(inst.goals_file), "--observations", str(obs),
+               "--method", "cost-difference", "--planner-timeout", f"{timeout:g}", "--json"]
+    start = time.perf_counter()
+    done = subprocess.run(command, capture_output=True, text=True)
+    seconds = time.perf_counter() - start
+    if done.returncode != 0 or ("error" not in answer and json.loads(done.stdout) != answer):
+        raise SystemExit(f"recognize on {inst.name} ({obs.name}): exit {done.returncode}, or another answer: {done.stderr}")
+    return seconds
 
 
 def section_recognition(args, tmp: Path) -> None:
@@ -415,17 +432,18 @@ def section_recognition(args, tmp: Path) -> None:
     instances = ipc_instances.generate(tmp / "ipc", small_only=args.quick)
     print("## 4. IPC-style recognition (recognize --method cost-difference, in-process planner)\n")
     print(f"Instances from benchmarks/ipc_instances.py in {tmp / 'ipc'}; observations: 30/50/70 % of an optimal "
-          f"plan for the true goal, in order, with gaps; end to end = recognize_files(...) (PDDL parse, grounding, "
-          f"2 searches per goal); {args.runs} run(s).\n")
+          f"plan for the true goal, in order, with gaps; cold CLI = one `proactive recognize --method cost-difference` "
+          f"process (start-up, PDDL parse, grounding, searches); end to end = recognize_files(...) in this process "
+          f"(the PDDL parse is cached after the first run); {args.runs} run(s).\n")
     prepared = {}
     for inst in instances:
         prepared[inst.name] = _prepare(inst)
     rows = []
     for inst in instances:
-        pddl, goals, n_actions, n_atoms = prepared[inst.name]
+        pddl, goals, n_actions, n_relevant = prepared[inst.name]
         for pct in ipc_instances.PERCENTS:
             obs = inst.observations[pct]
-            walls, plans, grounds, answers = [], [], [], []
+            walls, plans, grounds, answers, colds = [], [], [], [], []
             for _ in range(args.runs):
                 with PlannerTimer() as timer:
                     start = time.perf_counter()
@@ -438,6 +456,7 @@ def section_recognition(args, tmp: Path) -> None:
                 plans.append(timer.seconds)
                 grounds.append(timer.ground_seconds)
                 answers.append(answer)
+                colds.append(_cold_recognize(inst, obs, args.fd_timeout, answer))
             answer = answers[-1]
             if "error" in answer:
                 verdict, deltas = answer["error"][:80], ""
@@ -456,10 +475,11 @@ def section_recognition(args, tmp: Path) -> None:
                 if c_with != inst.plan_cost:   # O comes from an optimal plan: c(G*, O) is the optimal cost
                     verdict += f" (c(G*,O) = {c_with}, optimal {inst.plan_cost}!)"
             n_obs = len(obs.read_text().splitlines())
-            rows.append([inst.name, f"{n_actions}", f"{pct} % ({n_obs}/{len(inst.plan)})", cell(walls, 2),
+            rows.append([inst.name, f"{n_actions} ({n_relevant} relevant)", f"{pct} % ({n_obs}/{len(inst.plan)})",
+                         cell(colds, 2), cell(walls, 2),
                          cell([w - p for w, p in zip(walls, plans)], 2), cell(grounds, 2),
                          cell([p - g for p, g in zip(plans, grounds)], 2), verdict, deltas])
-    table(["instance", "ground actions", "observed", "end to end", "parse etc.", "grounding", "searches",
+    table(["instance", "ground actions", "observed", "cold CLI", "end to end", "parse etc.", "grounding", "searches",
            "true goal most likely", "Delta per goal (true in bold)"], rows)
     print("Features: " + "; ".join(f"{i.name}: {i.features} (true goal {i.true_goal + 1} of {len(i.goals)}, "
                                    f"optimal cost {i.plan_cost}, {len(i.plan)} actions)" for i in instances) + ".\n")
@@ -478,9 +498,9 @@ def section_recognition(args, tmp: Path) -> None:
         fd_costs = {g.name: set() for g in goals}
         grounding = []
         for _ in range(args.runs):
-            planner = Planner(pddl, tuple(pddl.actions), IN_PROCESS, args.fd_timeout)
+            planner = Planner(pddl, tuple(pddl.actions), IN_PROCESS, args.fd_timeout, goals=goals)
             start = time.perf_counter()
-            planner._grounded(planner.pddl_state(pddl.initial_atoms))
+            planner._grounded(planner.pddl_state(pddl.initial_atoms), Targets(frozenset()))
             grounding.append(time.perf_counter() - start)
             fd = Planner(pddl, tuple(pddl.actions), FAST_DOWNWARD, args.fd_timeout)
             for g in goals:

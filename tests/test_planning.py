@@ -360,3 +360,24 @@ def test_unsolvable_goal_is_null_and_solvable_board_is_long(tmp_path, capsys):
     board = switch_board(tmp_path, 5, "(on s1)\n(done)\n")  # odd: five switches on, then finish
     assert recognize(board, "--json") == 0
     assert json.loads(capsys.readouterr().out)["plan_lengths"]["(done)"] == 6
+
+
+DETOUR = """(define (domain detour) (:requirements :strips :negative-preconditions :action-costs)
+ (:predicates (did-o) (prepped) (goal)) (:functions (total-cost) - number)
+ (:action o :parameters () :precondition (and) :effect (and (did-o) (increase (total-cost) 1)))
+ (:action prep :parameters () :precondition (not (did-o)) :effect (and (prepped) (increase (total-cost) 1)))
+ (:action finish-fast :parameters () :precondition (prepped) :effect (and (goal) (increase (total-cost) 1)))
+ (:action finish-slow :parameters () :precondition (and) :effect (and (goal) (increase (total-cost) 3))))"""
+
+
+def test_the_cheapest_embedding_waits_to_observe(tmp_path):
+    """c(G, O) is an A* search whose heuristic is the observations still to do: here the
+    cheapest plan that embeds o does prep first (3), not o at once (4); an
+    over-estimating heuristic would take the second."""
+    (tmp_path / "domain.pddl").write_text(DETOUR)
+    (tmp_path / "problem.pddl").write_text("(define (problem p) (:domain detour) (:init (= (total-cost) 0))"
+                                           " (:goal (goal)) (:metric minimize (total-cost)))")
+    pddl = PddlModel(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    goal = make_goal(["goal"])
+    assert Planner(pddl, tuple(pddl.actions)).costs_with_and_without(pddl.initial_atoms, goal, ["o"]) == (3, 2)
+    assert brute_force_costs(pddl, pddl.initial_atoms, goal, ["o"]) == (3, 2)

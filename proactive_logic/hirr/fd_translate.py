@@ -29,6 +29,7 @@ from fast_downward.translate import build_model, normalize, options, pddl, pddl_
 from fast_downward.translate.pddl import conditions
 
 from .atom_text import fd_action_name, format_atom, parse_atom
+from .relevance import Relevant, Targets, restrict
 
 _LOCK = threading.Lock()
 
@@ -59,6 +60,7 @@ class RawGrounding:
     predicates: frozenset[str]
     actions: tuple[RawAction, ...]
     metric: bool
+    relevant: Relevant | None = None  # with targets: what the grounding was restricted to
 
 
 def _to_fd_atom(text: str) -> pddl.Atom:
@@ -68,19 +70,20 @@ def _to_fd_atom(text: str) -> pddl.Atom:
 
 def ground_with_fd(domain: str | Path, problem: str | Path,
                    actions: Iterable[str] | None = None,
-                   extra_atoms: Iterable[str] = ()) -> RawGrounding:
-    """Parse + normalize + explore + instantiate with FD's translator."""
+                   extra_atoms: Iterable[str] = (), targets: Targets | None = None) -> RawGrounding:
+    """Parse + normalize + explore + instantiate with FD's translator; with
+    ``targets``, only the part relevant to them (:mod:`.relevance`)."""
     with _LOCK, contextlib.redirect_stdout(io.StringIO()):
         saved = options.options
         options.set_options([str(domain), str(problem), "--keep-no-ops"])
         try:
-            return _ground(str(domain), str(problem), actions, tuple(extra_atoms))
+            return _ground(str(domain), str(problem), actions, tuple(extra_atoms), targets)
         finally:
             options.options = saved
 
 
 def _ground(domain: str, problem: str, actions: Iterable[str] | None,
-            extra_atoms: tuple[str, ...]) -> RawGrounding:
+            extra_atoms: tuple[str, ...], targets: Targets | None) -> RawGrounding:
     task = pddl_parser.open(domain_filename=domain, problem_filename=problem)
     if task.axioms:
         raise Unsupported("derived predicates (:derived axioms) are not supported")
@@ -108,6 +111,7 @@ def _ground(domain: str, problem: str, actions: Iterable[str] | None,
         raise Unsupported(
             "the translator introduced derived predicates/axioms (universal or "
             "negated-existential preconditions / effect conditions); not supported")
+    relevant = restrict(task, targets) if targets is not None else None
     prog = pddl_to_prolog.translate(task)
     model = build_model.compute_model(prog)
     init_assign = {e.fluent: e.expression for e in task.init if isinstance(e, pddl.Assign)}
@@ -125,6 +129,7 @@ def _ground(domain: str, problem: str, actions: Iterable[str] | None,
         return index[(literal.predicate, tuple(literal.args))], bool(literal.negated)
 
     raw_actions = []
+    seen = set()  # copies of one schema (relevance) may give the same ground action twice
     for atom in model:
         if not isinstance(atom.predicate, pddl.Action):
             continue
@@ -139,8 +144,10 @@ def _ground(domain: str, problem: str, actions: Iterable[str] | None,
                         for cond, a in inst.add_effects)
         effects += tuple((tuple(lit(c) for c in cond), lit(a)[0], True)
                          for cond, a in inst.del_effects)
-        raw_actions.append(RawAction(fd_action_name(inst.name), int(inst.cost),
-                                     tuple(lit(p) for p in inst.precondition), effects))
+        raw = RawAction(fd_action_name(inst.name), int(inst.cost), tuple(lit(p) for p in inst.precondition), effects)
+        if raw not in seen:  # one name may stand for several actions (a disjunction split), never drop those
+            seen.add(raw)
+            raw_actions.append(raw)
     raw_actions.sort(key=lambda a: a.name)
     return RawGrounding(
         fluent_atoms=tuple(fluent_atoms),
@@ -152,6 +159,7 @@ def _ground(domain: str, problem: str, actions: Iterable[str] | None,
         predicates=predicates,
         actions=tuple(raw_actions),
         metric=bool(task.use_min_cost_metric),
+        relevant=relevant,
     )
 
 

@@ -175,7 +175,7 @@ def recognize_files(domain: str, problem: str, goals_file: str, observations: st
     """``proactive recognize``: the JSON document (see the README)."""
     pddl = PddlModel.load(Path(domain), Path(problem))
     goals = read_goals(goals_file, pddl)
-    planner = Planner(pddl, tuple(pddl.actions), planner_name, timeout)
+    planner = Planner(pddl, tuple(pddl.actions), planner_name, timeout, goals=goals)
     if RecognitionMethod(method) is RecognitionMethod.COST_DIFFERENCE:
         observed = read_observations(observations, pddl) if observations else ()
         priors = read_priors(priors_file, goals) if priors_file else None

@@ -15,6 +15,8 @@ Query-state semantics (closed world over the task's atoms):
   that is false in init raises ``ValueError``; omitting a true one is ignored;
 * atoms of predicates unknown to the domain (e.g. a ``time(3)`` clock) cannot
   influence any action and are ignored (a goal on them is decided by the state);
+* with ``targets`` (a grounding restricted by relevance), an atom that no
+  relevant pattern matches is ignored: no action kept reads or changes it;
 * an atom of a fluent predicate that is not in ``task.atoms`` was not relaxed
   reachable from ``init ∪ extra_atoms`` -> ``UngroundedAtom`` (the grounding
   would be unsound for that state; pass it in ``extra_atoms``).
@@ -31,6 +33,7 @@ from typing import Iterable, Literal
 
 from .atom_text import normalize_atom, parse_atom
 from .fd_translate import RawGrounding, Unsupported, ground_with_fd
+from .relevance import Relevant, Targets
 
 __all__ = ["GroundTask", "GroundOp", "Effect", "PlanAnswer", "ground_task",
            "Unsupported", "UngroundedAtom", "from_raw"]
@@ -93,6 +96,7 @@ class GroundTask:
     touching: tuple[tuple[int, ...], ...] = field(repr=False)  # atom -> ops changing it
     ops_by_name: dict[str, tuple[int, ...]] = field(repr=False)
     compiled: dict = field(default_factory=dict, repr=False)  # search structures per goal (search.compile_for)
+    relevant: Relevant | None = field(default=None, repr=False)  # restricted to these (relevance); None: whole
 
     def state_indices(self, state: Iterable[str]) -> list[int]:
         """Atom indices of a query state (see module docstring for the rules)."""
@@ -105,9 +109,11 @@ class GroundTask:
             if i is not None:
                 bits.append(i)
                 continue
-            pred = parse_atom(a)[0]
+            pred, args = parse_atom(a)
             if pred not in self.predicates or a in self.static_true:
                 continue
+            if self.relevant is not None and not self.relevant.matches(pred, args):
+                continue  # nothing the grounding serves reads or changes it
             if pred in self.fluent_predicates:
                 missing.append(a)
             else:
@@ -194,21 +200,24 @@ def from_raw(raw: RawGrounding) -> GroundTask:
         fluent_predicates=raw.fluent_predicates, predicates=raw.predicates,
         metric=raw.metric, atom_index={a: i for i, a in enumerate(atoms)},
         touching=tuple(tuple(t) for t in touching),
-        ops_by_name={n: tuple(v) for n, v in by_name.items()})
+        ops_by_name={n: tuple(v) for n, v in by_name.items()}, relevant=raw.relevant)
 
 
 def ground_task(domain: str | Path, problem: str | Path,
                 actions: Iterable[str] | None = None,
-                extra_atoms: Iterable[str] = ()) -> GroundTask:
+                extra_atoms: Iterable[str] = (), targets: Targets | None = None) -> GroundTask:
     """Ground once with Fast Downward's translator (in-process).
 
     ``actions``: restrict to these PDDL action schema names (None = all).
     ``extra_atoms``: atoms query states may contain beyond init; grounding is
     relaxed-reachable from ``init ∪ extra_atoms`` and their predicates are
-    kept fluent.  Raises ``Unsupported`` for derived predicates/axioms.
+    kept fluent.  ``targets``: only the part of the task relevant to these
+    goal atoms and observed actions (:mod:`.relevance`; ``None``: all of it);
+    queries for other goals or observations are not covered.  Raises
+    ``Unsupported`` for derived predicates/axioms.
     """
     extra = tuple(normalize_atom(a) for a in extra_atoms)
-    return from_raw(ground_with_fd(domain, problem, actions, extra))
+    return from_raw(ground_with_fd(domain, problem, actions, extra, targets))
 
 
 class _Normalised:

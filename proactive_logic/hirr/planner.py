@@ -44,7 +44,9 @@ from ..model.system import Atoms, Goal
 from ..scenario.pddl import PddlModel
 from .cost_difference import cost_with_observations, cost_without_observations
 from .fd_translate import Unsupported
+from .atom_text import parse_atom
 from .grounded import GroundTask, PlanAnswer, UngroundedAtom, ground_task
+from .relevance import Targets
 from .search import optimal_plan
 
 IN_PROCESS = "in-process"
@@ -108,12 +110,14 @@ class Planner:
     name: str = DEFAULT_PLANNER
     timeout: float = DEFAULT_TIMEOUT
     node_budget: int = NODE_BUDGET
+    goals: tuple[Goal, ...] = ()  # the goals it will be asked about: the grounding is restricted to them
     stats: PlannerStats = field(default_factory=PlannerStats)
     _cache: dict = field(default_factory=dict, repr=False)
     _task: GroundTask | None = field(default=None, repr=False)
     _extra: set = field(default_factory=set, repr=False)
     _unsupported: str | None = field(default=None, repr=False)
     _covered: set = field(default_factory=set, repr=False)  # states the current grounding is known to cover
+    _targets: Targets | None = field(default=None, repr=False)  # what the current grounding serves
 
     # -- the public queries -------------------------------------------------------------
     def pddl_state(self, state: Atoms) -> Atoms:
@@ -147,7 +151,7 @@ class Planner:
         if found is None:
             start = time.perf_counter()
             try:
-                task = self._grounded(pddl_state)
+                task = self._grounded(pddl_state, _targets(goal, observations))
                 if task is None:
                     raise SolverUnsupported(f"planner {self.name} (goal {goal.name})",
                                             f"observations compiled into the task need the in-process planner: {self._unsupported}")
@@ -165,19 +169,29 @@ class Planner:
         return found
 
     # -- in-process ---------------------------------------------------------------------
-    def _grounded(self, state: Atoms) -> GroundTask | None:
-        """The grounded human task covering ``state``, or ``None`` when the
-        in-process planner cannot take this domain.
+    def _grounded(self, state: Atoms, need: Targets) -> GroundTask | None:
+        """The grounded human task covering ``state`` and serving ``need`` (a
+        goal's atoms, observed actions), or ``None`` when the in-process
+        planner cannot take this domain.
 
-        The translator compiles away the predicates no action changes, with
-        their initial values; a scenario's free-run may change them all the
-        same.  A state that sets such an atom, clears one, or holds an atom
-        the last grounding did not reach makes the task grounded again with
-        those atoms kept as fluents (once per new atom: the grounding is
-        kept)."""
+        The grounding is restricted to what is relevant to the goals it is
+        asked about (the planner's ``goals`` first, then every other goal
+        asked; :mod:`.relevance`).  The translator compiles away the
+        predicates no action changes, with their initial values; a
+        scenario's free-run may change them all the same.  A state that sets
+        such an atom, clears one, or holds an atom the last grounding did not
+        reach, or a goal or observation it does not serve, makes the task
+        grounded again with those atoms kept as fluents and those targets
+        added (once per new atom or target: the grounding is kept)."""
         if self._unsupported is not None:
             return None
-        if state in self._covered:
+        if self._targets is None or not self._targets.covers(need):
+            seed = Targets(frozenset()) if self._targets is None else self._targets
+            for goal in self.goals if self._targets is None else ():
+                seed = seed | _targets(goal)
+            self._targets = seed | need
+            self._task = None
+        elif state in self._covered:
             return self._task
         while self._task is None or not self._covers(self._task, state):
             new = set(state) - set(self.pddl.initial_atoms)
@@ -189,7 +203,7 @@ class Planner:
             self._covered.clear()
             try:
                 self._task = ground_task(self.pddl.domain_file, self.pddl.problem_file, self.human_actions,
-                                         sorted(self._extra))
+                                         sorted(self._extra), self._targets)
             except Unsupported as error:
                 self._unsupported = str(error)
                 return None
@@ -218,7 +232,7 @@ class Planner:
         return answer.cost if answer.status == "solved" else None
 
     def _solve(self, state: Atoms, goal: Goal, start: float) -> PlanResult:
-        task = self._grounded(state) if self.name == IN_PROCESS else None
+        task = self._grounded(state, _targets(goal)) if self.name == IN_PROCESS else None
         if task is not None:
             pos, neg = _goal_atoms(goal)
             answer = optimal_plan(task, state, pos, neg, self.node_budget, self.timeout)
@@ -315,6 +329,12 @@ class Planner:
     def _fluent(problem, atom: str):
         predicate, args = split_atom(atom)
         return problem.fluent(predicate)(*(problem.object(a) for a in args))
+
+
+def _targets(goal: Goal, observations: Sequence[str] = ()) -> Targets:
+    """What a query needs the grounding to serve: the goal's atoms, the observed actions."""
+    return Targets(frozenset(parse_atom(lit.atom) for lit in goal.literals),
+                   frozenset(parse_atom(o) for o in observations))
 
 
 def _goal_atoms(goal: Goal) -> tuple[frozenset[str], frozenset[str]]:

@@ -11,7 +11,8 @@ find a cheapest plan.  Steps:
 2. successor generation: each op is bucketed under one positive precondition
    atom (the one of the predicate with most ground atoms — usually rarely
    true); a state only looks at buckets of its true atoms.
-3. BFS when all relevant costs are equal and > 0, else Dijkstra.
+3. BFS when all relevant costs are equal and > 0, else Dijkstra; A* for c(G, O)
+   (the observations still to embed are a lower bound: see ``_run``).
 
 Observation counter (Ramírez & Geffner 2010 compilation, done in the state):
 the state key is ``bits | k << n_atoms``; executing an op named ``obs[k]``
@@ -203,7 +204,12 @@ def solve(task: GroundTask, state: Iterable[str], goal_pos: Iterable[str],
         return _run(task, comp, start, gp, gn, None, None, node_budget, time_budget, t0)
     if obs_mode == "obs" and any(not ids for ids in obs_ids):
         return PlanAnswer("unsolvable", None, None, 0, time.perf_counter() - t0)
-    return _run(task, comp, start, gp, gn, (obs_ids, obs_mode == "obs"), None,
+    rest = None
+    if obs_mode == "obs":  # A*: the observations not yet embedded must still be done, each at its cheapest
+        rest = [0] * (m + 1)
+        for i in range(m - 1, -1, -1):
+            rest[i] = rest[i + 1] + min(task.actions[k].cost for k in obs_ids[i])
+    return _run(task, comp, start, gp, gn, (obs_ids, obs_mode == "obs"), rest,
                 node_budget, time_budget, t0)
 
 
@@ -212,8 +218,13 @@ def _norm_action(name: str) -> str:
     return normalize_atom(name)
 
 
-def _run(task, comp, start, gp, gn, obs, _h, node_budget, time_budget, t0) -> PlanAnswer:
-    """BFS (uniform positive cost) or Dijkstra over (bits, counter) keys."""
+def _run(task, comp, start, gp, gn, obs, rest, node_budget, time_budget, t0) -> PlanAnswer:
+    """BFS (uniform positive cost) or Dijkstra over (bits, counter) keys; with
+    ``rest`` (``rest[k]``: the least cost of doing observations k, k+1, ... in
+    order, each its cheapest ground action) A* on that heuristic.  It is
+    admissible (a plan embedding them does each) and consistent (an action
+    advances the counter by one and costs at least that observation's
+    cheapest), so the first goal taken from the queue is a cheapest one."""
     n = len(comp.atoms)
     low_mask = (1 << n) - 1
     if obs is None:
@@ -271,7 +282,7 @@ def _run(task, comp, start, gp, gn, obs, _h, node_budget, time_budget, t0) -> Pl
                     continue
             yield nk, c, k_op
 
-    if comp.unit:
+    if comp.unit and rest is None:
         c = comp.unit_cost
         frontier = deque([(start, 0)])
         while frontier:
@@ -287,11 +298,12 @@ def _run(task, comp, start, gp, gn, obs, _h, node_budget, time_budget, t0) -> Pl
                     return done("solved", nk, g + c)
                 frontier.append((nk, g + c))
         return done("unsolvable")
+    h = (lambda key: rest[key >> n]) if rest is not None else (lambda key: 0)
     dist = {start: 0}
-    heap = [(0, 0, start)]  # (cost, discovery order, key): equally cheap states in the order found
+    heap = [(h(start), 0, 0, start)]  # (g + h, discovery order, g, key): equal ones in the order found
     found = 0
     while heap:
-        g, _, key = heapq.heappop(heap)
+        _, _, g, key = heapq.heappop(heap)
         if dist[key] < g:
             continue
         if is_goal(key):
@@ -306,7 +318,7 @@ def _run(task, comp, start, gp, gn, obs, _h, node_budget, time_budget, t0) -> Pl
                 dist[nk] = ng
                 parent[nk] = (key, k_op)
                 found += 1
-                heapq.heappush(heap, (ng, found, nk))
+                heapq.heappush(heap, (ng + h(nk), found, ng, nk))
     return done("unsolvable")
 
 

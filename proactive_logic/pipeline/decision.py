@@ -49,7 +49,8 @@ class Pipeline:
         self.scenario = scenario
         self.system = system
         self.engine = engine or ReferenceEngine(system)
-        self.planner = planner or Planner(scenario.pddl, scenario.human_actions, planner_name, planner_timeout)
+        self.planner = planner or Planner(scenario.pddl, scenario.human_actions, planner_name, planner_timeout,
+                                          goals=scenario.goals)
 
     def with_engine(self, engine) -> "Pipeline":
         """The same pipeline with another EqM engine, sharing the planner and its cache."""
