@@ -381,3 +381,41 @@ def test_the_cheapest_embedding_waits_to_observe(tmp_path):
     goal = make_goal(["goal"])
     assert Planner(pddl, tuple(pddl.actions)).costs_with_and_without(pddl.initial_atoms, goal, ["o"]) == (3, 2)
     assert brute_force_costs(pddl, pddl.initial_atoms, goal, ["o"]) == (3, 2)
+
+
+@pytest.mark.parametrize("observations, costs", [
+    (["take(bread)", "toast(bread)", "take(jam)"], (5, 5)),
+    (["serve_breakfast"], (5, None)),
+    (["serve_sandwich"], (8, 5)),
+])
+def test_a_cost_difference_search_past_its_budget_goes_to_fast_downward(observations, costs):
+    """With a node budget of a few states every cost-difference search is handed to
+    fast-downward-opt on the compiled task: the same costs, each a planner call."""
+    pddl = PddlModel(BREAKFAST / "domain.pddl", BREAKFAST / "problem.pddl")
+    (goal,) = [g for g in read_goals(BREAKFAST / "goals.txt", pddl) if g.name == "(made_breakfast)"]
+    planner = Planner(pddl, tuple(pddl.actions), node_budget=3)
+    assert planner.costs_with_and_without(pddl.initial_atoms, goal, observations) == costs
+    assert planner.stats.fallbacks == planner.stats.calls == 2
+
+
+def test_the_compiled_fallback_on_random_domains_equals_the_search():
+    """On generated domains without conditional effects: c(G, O) and c(G, not O) from
+    Fast Downward on the compiled task equal the in-process search's."""
+    rng = random.Random(7)
+    checked = 0
+    for seed in range(40):
+        rd = pd.generate(seed, costs="mixed", conditional=False, quantifiers=False)
+        with tempfile.TemporaryDirectory() as tmp:
+            pddl = PddlModel(*rd.write(Path(tmp)))
+            state = rd.walk(rng, rd.init, rng.randint(0, 3))[0]
+            goal, walk = random_goal(rng, rd, state)
+            if not walk:
+                continue
+            observations = [walk[i] for i in sorted(rng.sample(range(len(walk)), min(2, len(walk))))]
+            mine = Planner(pddl, tuple(pddl.actions)).costs_with_and_without(state, goal, observations)
+            fallback = Planner(pddl, tuple(pddl.actions), node_budget=0)
+            assert fallback.costs_with_and_without(state, goal, observations) == mine, (rd.domain, rd.problem, goal.name)
+            checked += fallback.stats.fallbacks
+        if checked >= 8:
+            break
+    assert checked >= 8

@@ -7,7 +7,9 @@ Planners (``--planner``)
     (:mod:`.search`: breadth-first with unit costs, Dijkstra with action
     costs, on the part of the task relevant to the goal).  A search that
     expands more than ``node_budget`` states falls back to
-    ``fast-downward-opt`` for that query, with the time left.
+    ``fast-downward-opt`` for that query, with the time left (a
+    cost-difference search too: the observations compiled into a PDDL task
+    by :mod:`.compiled_observations`).
     ``fast-downward-opt`` or any other unified-planning engine name: one
     planner process per query (A* with LM-cut for Fast Downward), each in a
     private temporary working directory (Fast Downward writes
@@ -30,12 +32,12 @@ Cache
 from __future__ import annotations
 
 import os
-import sys
 import tempfile
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from enum import Enum
+from pathlib import Path
 from typing import Iterator, Sequence
 
 from ..errors import SolverError, SolverTimeout, SolverUnsupported
@@ -44,7 +46,8 @@ from ..model.system import Atoms, Goal
 from ..scenario.pddl import PddlModel
 from .cost_difference import cost_with_observations, cost_without_observations
 from .fd_translate import Unsupported
-from .atom_text import parse_atom
+from . import compiled_observations
+from .atom_text import normalize_atom, parse_atom
 from .grounded import GroundTask, PlanAnswer, UngroundedAtom, ground_task
 from .relevance import Targets
 from .search import optimal_plan
@@ -157,11 +160,12 @@ class Planner:
                                             f"observations compiled into the task need the in-process planner: {self._unsupported}")
                 pos, neg = _goal_atoms(goal)
                 answers = []
-                for search in (cost_with_observations, cost_without_observations):
+                for must, search in ((True, cost_with_observations), (False, cost_without_observations)):
                     left = self.timeout - (time.perf_counter() - start)
-                    # no node budget: there is no Fast Downward to hand these searches to, only the time limit
-                    answer = search(task, pddl_state, pos, neg, tuple(observations), sys.maxsize, max(left, 0.0))
+                    answer = search(task, pddl_state, pos, neg, tuple(observations), self.node_budget, max(left, 0.0))
                     self.stats.searches += 1
+                    if answer.status == "budget" and answer.expanded > self.node_budget:
+                        answer = self._compiled_fast_downward(task, pddl_state, goal, observations, must, start)
                     answers.append(self._exact(answer, goal, start))
                 found = self._cache[key] = tuple(answers)
             finally:
@@ -248,6 +252,29 @@ class Planner:
                                 f"no answer within {self.timeout:g} s (--planner-timeout; "
                                 f"{time.perf_counter() - start:.1f} s spent)")
         return self._fast_downward(state, goal, left, start)
+
+    def _compiled_fast_downward(self, task: GroundTask, state: Atoms, goal: Goal, observations: Sequence[str],
+                                must: bool, start: float) -> PlanAnswer:
+        """A cost-difference search past its node budget, handed to ``fast-downward-opt``
+        with the observations compiled into the task (:mod:`.compiled_observations`)
+        and the time left; the search's own answer (out of budget) when Fast
+        Downward cannot take the task (conditional effects)."""
+        where = f"planner {FAST_DOWNWARD} (goal {goal.name}, observations compiled)"
+        left = self.timeout - (time.perf_counter() - start)
+        if not compiled_observations.supported(task) or left <= 0:
+            return PlanAnswer("budget", None, None, self.node_budget + 1, time.perf_counter() - start)
+        pos, neg = _goal_atoms(goal)
+        goal_ids = task.goal_indices(pos, neg, state)
+        obs_ids = tuple(frozenset(task.ops_by_name.get(normalize_atom(o), ())) for o in observations)
+        if goal_ids is None or (must and not all(obs_ids)):
+            return PlanAnswer("unsolvable", None, None, 0, 0.0)
+        self.stats.fallbacks += 1
+        self.stats.calls += 1
+        try:
+            with tempfile.TemporaryDirectory(prefix="proactive-planner-") as here:
+                return compiled_observations.solve(task, task.state_indices(state), goal_ids, obs_ids, must, left, Path(here))
+        except (RuntimeError, OSError) as error:
+            raise SolverError(where, f"failed: {error}") from None
 
     # -- a planner process ----------------------------------------------------------------
     def _fast_downward(self, state: Atoms, goal: Goal, timeout: float, start: float) -> PlanResult:
