@@ -1,12 +1,13 @@
-"""Ramírez & Geffner's compilation of observations, written as PDDL for Fast
-Downward: the fallback of a cost-difference search that outgrows its node
-budget.
+"""Ramírez & Geffner's compilation of observations, written for Fast Downward:
+the fallback of a cost-difference search that outgrows its node budget.
 
 One job: a grounded task, a state, a goal and an ordered observation
-sequence O = o_1 ... o_m become a propositional PDDL domain and problem
-whose cheapest plan costs c(G, O) (goal ``k_m``) or c(G, not O) (goal
-``not k_m``); ``fast-downward-opt``'s search (A* with LM-cut) answers it in
-a private temporary directory.
+sequence O = o_1 ... o_m become a task in Fast Downward's translator output
+format (SAS+) whose cheapest plan costs c(G, O) (goal ``k_m``) or
+c(G, not O) (goal ``not k_m``); ``fast-downward-opt``'s search (A* with
+LM-cut) answers it in a private temporary directory.  The task is ground
+already: written as PDDL, Fast Downward's translator took 8–27 s to ground
+it again (depots, 5,716 actions) where its search took 0.1 s.
 
 The compilation is the in-process search's own (:mod:`.search`): a counter
 ``k_0 ... k_m`` (one true at a time, ``k_0`` at the start); a ground action
@@ -14,9 +15,9 @@ named o_i, executed while the counter is at i-1, advances it (whenever it
 can: a plan embeds O exactly when the counter reaches m).  Each such action
 becomes one copy per observation it can explain (precondition ``k_(i-1)``,
 effect ``not k_(i-1)``, ``k_i``) and one copy for the other counter values
-(precondition ``not k_(i-1)`` for each).  Atoms are ``(f<index>)`` and
-actions ``(a<index>...)``: the plan is read back by index, its cost from Fast
-Downward's plan file.  Conditional effects are not compiled (LM-cut takes
+(precondition ``not k_(i-1)`` for each).  Atoms are variables ``f<index>``
+and actions ``a<index>...``: the plan is read back by index and priced by
+the task's own costs.  Conditional effects are not compiled (LM-cut takes
 none): :func:`supported` says so first.
 """
 
@@ -44,44 +45,45 @@ def supported(task: GroundTask) -> bool:
     return not any(e.conditional for op in task.actions for e in op.effects)
 
 
-def _atom(i: int, positive: bool = True) -> str:
-    return f"(f{i})" if positive else f"(not (f{i}))"
-
-
-def _effects(op) -> list[str]:
-    out = []
-    for e in op.effects:
-        out += [_atom(i, False) for i in e.delete_atoms if i not in e.add_atoms]
-        out += [_atom(i) for i in e.add_atoms]
-    return out
-
-
 def write(task: GroundTask, start: list[int], goal: tuple[list[int], list[int]],
-          obs_ids: tuple[frozenset[int], ...], must: bool, directory: Path) -> tuple[Path, Path, dict[str, int]]:
-    """The domain and problem files, and the cost of each compiled action by name."""
-    m = len(obs_ids)
-    actions, costs = [], {}
+          obs_ids: tuple[frozenset[int], ...], must: bool, directory: Path) -> tuple[Path, dict[str, int]]:
+    """The compiled task in Fast Downward's translator output format (SAS+, version
+    3: one binary variable per atom, value 0 true, 1 false; then ``k_0 ... k_m``),
+    so that only its search runs; and the cost of each compiled action by name."""
+    n, m = len(task.atoms), len(obs_ids)
+    lines = ["begin_version", "3", "end_version", "begin_metric", "1", "end_metric", str(n + m + 1)]
+    for v in range(n + m + 1):
+        name = f"f{v}" if v < n else f"k{v - n}"
+        lines += ["begin_variable", f"var{v}", "-1", "2", f"Atom {name}()", f"NegatedAtom {name}()", "end_variable"]
+    true = set(start) | {n}  # k_0
+    lines += ["0", "begin_state", *("0" if v in true else "1" for v in range(n + m + 1)), "end_state"]
+    target = [(i, 0) for i in goal[0]] + [(i, 1) for i in goal[1]] + [(n + m, 0 if must else 1)]
+    lines += ["begin_goal", str(len(target)), *(f"{v} {x}" for v, x in target), "end_goal"]
+    operators, costs = [], {}
     for q, op in enumerate(task.actions):
-        pre = [_atom(i) for i in op.pre_pos_atoms] + [_atom(i, False) for i in op.pre_neg_atoms]
-        eff = _effects(op) + [f"(increase (total-cost) {op.cost})"]
+        need = {i: 0 for i in op.pre_pos_atoms} | {i: 1 for i in op.pre_neg_atoms}
+        post: dict[int, int] = {}
+        for e in op.effects:  # unconditional (supported): deletes, then adds
+            post.update({i: 1 for i in e.delete_atoms})
+        for e in op.effects:
+            post.update({i: 0 for i in e.add_atoms})
+        post = {i: x for i, x in post.items() if need.get(i) != x}
         explains = [i for i in range(m) if q in obs_ids[i]]
-        copies = [(f"a{q}k{i}", pre + [f"(k{i})"], eff + [f"(not (k{i}))", f"(k{i + 1})"]) for i in explains]
-        copies.append((f"a{q}", pre + [f"(not (k{i}))" for i in explains], eff))
-        for name, p, e in copies:
+        copies = [(f"a{q}k{i}", {n + i: 0}, {n + i: 1, n + i + 1: 0}) for i in explains]
+        copies.append((f"a{q}", {n + i: 1 for i in explains}, {}))
+        for name, also_need, also_post in copies:
+            pre, eff = need | also_need, post | also_post
+            if not eff:
+                continue  # changes nothing, so no cheapest plan needs it (and the format wants an effect)
             costs[name] = op.cost
-            actions.append(f" (:action {name} :parameters () :precondition (and {' '.join(p)})\n"
-                           f"  :effect (and {' '.join(e)}))")
-    predicates = " ".join(f"(f{i})" for i in range(len(task.atoms))) + " " + " ".join(f"(k{i})" for i in range(m + 1))
-    domain = ("(define (domain compiled) (:requirements :strips :negative-preconditions :action-costs)\n"
-              f" (:predicates {predicates})\n (:functions (total-cost) - number)\n" + "\n".join(actions) + ")\n")
-    init = " ".join(_atom(i) for i in sorted(set(start))) + " (k0) (= (total-cost) 0)"
-    target = [_atom(i) for i in goal[0]] + [_atom(i, False) for i in goal[1]] + [f"(k{m})" if must else f"(not (k{m}))"]
-    problem = (f"(define (problem compiled-observations) (:domain compiled)\n (:init {init})\n"
-               f" (:goal (and {' '.join(target)}))\n (:metric minimize (total-cost)))\n")
-    d, p = directory / "domain.pddl", directory / "problem.pddl"
-    d.write_text(domain)
-    p.write_text(problem)
-    return d, p, costs
+            prevail = [(v, x) for v, x in sorted(pre.items()) if v not in eff]
+            effects = [(v, pre.get(v, -1), x) for v, x in sorted(eff.items())]
+            operators += ["begin_operator", name, str(len(prevail)), *(f"{v} {x}" for v, x in prevail),
+                          str(len(effects)), *(f"0 {v} {p} {x}" for v, p, x in effects), str(op.cost), "end_operator"]
+    lines += [str(operators.count("begin_operator")), *operators, "0"]  # the operators, no axioms
+    path = directory / "compiled.sas"
+    path.write_text("\n".join(lines) + "\n")
+    return path, costs
 
 
 def solve(task: GroundTask, start: list[int], goal: tuple[list[int], list[int]],
@@ -90,12 +92,12 @@ def solve(task: GroundTask, start: list[int], goal: tuple[list[int], list[int]],
     run in ``directory`` (the caller's private one).  Raises ``RuntimeError`` when
     Fast Downward fails; a run cut by ``timeout`` is status ``budget``."""
     t0 = time.perf_counter()
-    domain, problem, costs = write(task, start, goal, obs_ids, must, directory)
+    sas, costs = write(task, start, goal, obs_ids, must, directory)
     plan_file = directory / "plan"
     driver = importlib.resources.files("up_fast_downward").joinpath("downward/fast-downward.py")
     with importlib.resources.as_file(driver) as script:
         command = [sys.executable, str(script), "--plan-file", str(plan_file), "--log-level", "warning",
-                   str(domain), str(problem), "--search", "astar(lmcut())"]
+                   str(sas), "--search", "astar(lmcut())"]
         process = subprocess.Popen(command, cwd=directory, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                    text=True, start_new_session=True)
         try:

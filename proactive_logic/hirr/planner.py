@@ -32,6 +32,7 @@ Cache
 from __future__ import annotations
 
 import os
+import sys
 import tempfile
 import time
 from contextlib import contextmanager
@@ -59,6 +60,14 @@ DEFAULT_TIMEOUT = 60.0
 NODE_BUDGET = 2_000_000
 """States the in-process search may expand for one query before it hands the
 query to Fast Downward (about 10-20 s of Python on the reference machine)."""
+OBSERVED_NODE_BUDGET = 5_000
+"""The same for a cost-difference search, chosen by measurement: past a few
+thousand states Fast Downward's A* with LM-cut on the compiled task is 3-7x
+faster than the in-process search (depots, 5,716 ground actions: 3.4 s for
+both costs of the hardest goal against 7.3 s; logistics at 70 %
+observability: 0.3-0.5 s against 2.3 s), below it the call's own 0.2-0.8 s
+is the larger part.  A task Fast Downward cannot take (conditional effects)
+keeps the time limit only."""
 
 
 @contextmanager
@@ -121,6 +130,7 @@ class Planner:
     _unsupported: str | None = field(default=None, repr=False)
     _covered: set = field(default_factory=set, repr=False)  # states the current grounding is known to cover
     _targets: Targets | None = field(default=None, repr=False)  # what the current grounding serves
+    _handover: tuple | None = field(default=None, repr=False)  # (task, whether Fast Downward takes it compiled)
 
     # -- the public queries -------------------------------------------------------------
     def pddl_state(self, state: Atoms) -> Atoms:
@@ -160,11 +170,15 @@ class Planner:
                                             f"observations compiled into the task need the in-process planner: {self._unsupported}")
                 pos, neg = _goal_atoms(goal)
                 answers = []
+                if self._handover is None or self._handover[0] is not task:
+                    self._handover = (task, compiled_observations.supported(task))
+                handover = self._handover[1]
+                budget = min(self.node_budget, OBSERVED_NODE_BUDGET) if handover else sys.maxsize
                 for must, search in ((True, cost_with_observations), (False, cost_without_observations)):
                     left = self.timeout - (time.perf_counter() - start)
-                    answer = search(task, pddl_state, pos, neg, tuple(observations), self.node_budget, max(left, 0.0))
+                    answer = search(task, pddl_state, pos, neg, tuple(observations), budget, max(left, 0.0))
                     self.stats.searches += 1
-                    if answer.status == "budget" and answer.expanded > self.node_budget:
+                    if answer.status == "budget" and answer.expanded > budget:
                         answer = self._compiled_fast_downward(task, pddl_state, goal, observations, must, start)
                     answers.append(self._exact(answer, goal, start))
                 found = self._cache[key] = tuple(answers)
@@ -261,8 +275,8 @@ class Planner:
         Downward cannot take the task (conditional effects)."""
         where = f"planner {FAST_DOWNWARD} (goal {goal.name}, observations compiled)"
         left = self.timeout - (time.perf_counter() - start)
-        if not compiled_observations.supported(task) or left <= 0:
-            return PlanAnswer("budget", None, None, self.node_budget + 1, time.perf_counter() - start)
+        if left <= 0:
+            return PlanAnswer("budget", None, None, 0, time.perf_counter() - start)
         pos, neg = _goal_atoms(goal)
         goal_ids = task.goal_indices(pos, neg, state)
         obs_ids = tuple(frozenset(task.ops_by_name.get(normalize_atom(o), ())) for o in observations)
