@@ -419,3 +419,12 @@ def test_the_compiled_fallback_on_random_domains_equals_the_search():
         if checked >= 8:
             break
     assert checked >= 8
+
+
+def test_a_contradictory_goal_handed_to_fast_downward_is_unsolvable():
+    """A goal with p and not p (the goals file allows it): no plan, whichever route answers."""
+    pddl = PddlModel(BREAKFAST / "domain.pddl", BREAKFAST / "problem.pddl")
+    goal = make_goal(["taken(bread)"], ["taken(bread)"])
+    for budget in (0, 10**6):
+        assert Planner(pddl, tuple(pddl.actions), node_budget=budget).costs_with_and_without(
+            pddl.initial_atoms, goal, ["take(bread)"]) == (None, None)

@@ -135,3 +135,14 @@ def test_a_solver_that_times_out_says_unknown_not_something_else():
 
     assert _verdict("unknown (TIMEOUT)") == ("unknown", "TIMEOUT")
     assert _verdict("unsat") == ("unsat", "") and _verdict("sat") == ("sat", "")
+
+
+def test_a_time_limit_of_a_fraction_of_a_millisecond_is_a_timeout_not_ctrl_c(tmp_path):
+    """z3, after push, says ``canceled`` when its limit (whole milliseconds) runs out: with
+    --solver-timeout 0.0109 that is 11 ms, and the answer is unknown, never an interrupt."""
+    from proactive_logic.verify.prover import Context, Script, _milliseconds, _z3
+
+    assert _milliseconds(0.0109) == 11 and _milliseconds(0.0001) == 1 and _milliseconds(2) == 2000
+    theorem = CATALOGUE[0]
+    answers, model, reason = _z3(Script.of(theorem, Context(4, 3, theorem.conventions)), 0.0109)
+    assert answers[-1] == "unknown" and reason == "timeout" and model is None

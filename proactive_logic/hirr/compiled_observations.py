@@ -108,6 +108,7 @@ def solve(task: GroundTask, start: list[int], goal: tuple[list[int], list[int]],
             return PlanAnswer("budget", None, None, 0, time.perf_counter() - t0)
         except BaseException:  # Ctrl-C: stop Fast Downward too
             os.killpg(process.pid, signal.SIGKILL)
+            process.wait()
             raise
     seconds = time.perf_counter() - t0
     done = subprocess.CompletedProcess(command, process.returncode, out, err)

@@ -16,7 +16,7 @@ Query-state semantics (closed world over the task's atoms):
 * atoms of predicates unknown to the domain (e.g. a ``time(3)`` clock) cannot
   influence any action and are ignored (a goal on them is decided by the state);
 * with ``targets`` (a grounding restricted by relevance), an atom that no
-  relevant pattern matches is ignored: no action kept reads or changes it;
+  relevant pattern matches is ignored: no action kept reads it;
 * an atom of a fluent predicate that is not in ``task.atoms`` was not relaxed
   reachable from ``init ∪ extra_atoms`` -> ``UngroundedAtom`` (the grounding
   would be unsound for that state; pass it in ``extra_atoms``).
@@ -113,7 +113,7 @@ class GroundTask:
             if pred not in self.predicates or a in self.static_true:
                 continue
             if self.relevant is not None and not self.relevant.matches(pred, args):
-                continue  # nothing the grounding serves reads or changes it
+                continue  # nothing the grounding serves reads it
             if pred in self.fluent_predicates:
                 missing.append(a)
             else:

@@ -280,8 +280,9 @@ class Planner:
         pos, neg = _goal_atoms(goal)
         goal_ids = task.goal_indices(pos, neg, state)
         obs_ids = tuple(frozenset(task.ops_by_name.get(normalize_atom(o), ())) for o in observations)
-        if goal_ids is None or (must and not all(obs_ids)):
-            return PlanAnswer("unsolvable", None, None, 0, 0.0)
+        if goal_ids is None or set(goal_ids[0]) & set(goal_ids[1]) or (must and not all(obs_ids)):
+            return PlanAnswer("unsolvable", None, None, 0, 0.0)  # a goal with p and not p, or an impossible observation
+        goal_ids = (sorted(set(goal_ids[0])), sorted(set(goal_ids[1])))
         self.stats.fallbacks += 1
         self.stats.calls += 1
         try:

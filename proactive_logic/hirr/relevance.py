@@ -109,7 +109,8 @@ class Relevant:
 
     def matches(self, predicate: str, args: tuple[str, ...]) -> bool:
         """Whether a ground atom is an instance of a relevant pattern (if not, no
-        relevant action reads or changes it and no target mentions it)."""
+        relevant action reads it and no target mentions it: a kept action may
+        still delete it, which nothing kept can see)."""
         return any(_subsumes(p, args) for p in self.patterns.get(predicate, ()) if len(p) == len(args))
 
 
@@ -175,7 +176,6 @@ def restrict(task, targets: Targets) -> Relevant:
         kept += [action] if None in copies else copies
     task.actions = kept
     return relevant
-    return len(kept)
 
 
 def _with_equalities(action, binding: Iterable[tuple[str, str]]):

@@ -34,7 +34,8 @@ TIES = """Among the cheapest plans the search returns the one whose action names
 in order, are greatest in code-point order (with unit costs exactly; with
 action costs the order of equally cheap states is that of their discovery).
 It is what ``fast-downward-opt`` happens to return on the examples, so the
-paper's observed runs reproduce with either planner."""
+paper's observed runs reproduce with either planner.  (The A* search of
+c(G, O) keeps no such rule: a cost difference uses its cost only.)"""
 
 _CACHE_SIZE = 64
 

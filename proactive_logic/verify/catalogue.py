@@ -5,9 +5,10 @@ Each theorem has a statement in words, the conventions it assumes, its scope
 two action schemes, every Des in [0, 1] as exact reals, the lookaheads up to
 the bound), and its expected outcome.  ``prop`` builds the property as an
 SMT-LIB term over the pool of state 0 of a symbolic system, or as a list of
-terms whose conjunction is the property: its steps, each proved in turn with
-the ones before it as lemmas (a conjunction split this way is the same
-property, and each check is far smaller for cvc5); ``holds``
+terms whose conjunction is the property: its steps, every one but the last
+(a lemma) proved on its own, the last with the lemmas asserted (a
+conjunction split this way is the same property, and each check is far
+smaller for cvc5; ``--solver-timeout`` then limits each check); ``holds``
 computes the same property with the reference engine, so that every
 countermodel is replayed.
 """

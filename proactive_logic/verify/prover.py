@@ -12,6 +12,7 @@ from either solver raises :class:`Unknown` after writing the query to an
 
 from __future__ import annotations
 
+import math
 import time
 from fractions import Fraction
 from dataclasses import dataclass
@@ -176,7 +177,7 @@ def _cvc5(script: Script, timeout: float | None) -> list[str]:
     solver = cvc5.Solver(tm)
     solver.setOption("incremental", "true")
     if timeout is not None:
-        solver.setOption("tlimit-per", str(int(timeout * 1000)))
+        solver.setOption("tlimit-per", str(_milliseconds(timeout)))
     symbols = cvc5.SymbolManager(tm)
     parser = cvc5.InputParser(solver, symbols)
     parser.setStringInput(cvc5.InputLanguage.SMT_LIB_2_6, script.text(), "query")
@@ -193,6 +194,11 @@ def _cvc5(script: Script, timeout: float | None) -> list[str]:
     return answers
 
 
+def _milliseconds(timeout: float) -> int:
+    """A solver's time limit per check, in the whole milliseconds both solvers take."""
+    return max(1, math.ceil(timeout * 1000))
+
+
 def _verdict(answer: str) -> tuple[str, str]:
     """A solver's ``check-sat`` answer as (sat | unsat | unknown, reason): cvc5
     may say ``unknown (TIMEOUT)``, which is unknown, never a disagreement."""
@@ -205,7 +211,7 @@ def _z3(script: Script, timeout: float | None) -> tuple[list[str], z3.ModelRef |
     the first that is not unsat, with the model when that one is sat."""
     solver = z3.Solver()
     if timeout is not None:
-        solver.set("timeout", int(timeout * 1000))
+        solver.set("timeout", _milliseconds(timeout))
     solver.from_string(script.head)
     answers: list[str] = []
     for step in script.steps:
@@ -214,7 +220,7 @@ def _z3(script: Script, timeout: float | None) -> tuple[list[str], z3.ModelRef |
         began = time.perf_counter()
         verdict = solver.check()
         reason = solver.reason_unknown() if verdict == z3.unknown else ""
-        if reason == "canceled" and timeout is not None and time.perf_counter() - began >= timeout:
+        if reason == "canceled" and timeout is not None and time.perf_counter() - began >= _milliseconds(timeout) / 1000:
             reason = "timeout"  # after push, z3's incremental solver says "canceled" when its time is up
         elif reason in ("canceled", "interrupted from keyboard"):
             raise KeyboardInterrupt  # z3 caught Ctrl-C itself: stop, as the user asked, not "unknown"
