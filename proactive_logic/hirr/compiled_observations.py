@@ -18,7 +18,7 @@ effect ``not k_(i-1)``, ``k_i``) and one copy for the other counter values
 (precondition ``not k_(i-1)`` for each).  Atoms are variables ``f<index>``
 and actions ``a<index>...``: the plan is read back by index and priced by
 the task's own costs.  Conditional effects are not compiled (LM-cut takes
-none): :func:`supported` says so first.
+none): the caller checks ``task.conditional`` first.
 """
 
 from __future__ import annotations
@@ -40,11 +40,6 @@ UNSOLVABLE = (10, 11)  # proved by the translator or by the search
 OUT_OF_TIME = (21, 23)
 
 
-def supported(task: GroundTask) -> bool:
-    """Whether the compiled task is one ``astar(lmcut())`` takes (no conditional effects)."""
-    return not any(e.conditional for op in task.actions for e in op.effects)
-
-
 def write(task: GroundTask, start: list[int], goal: tuple[list[int], list[int]],
           obs_ids: tuple[frozenset[int], ...], must: bool, directory: Path) -> tuple[Path, dict[str, int]]:
     """The compiled task in Fast Downward's translator output format (SAS+, version
@@ -63,7 +58,7 @@ def write(task: GroundTask, start: list[int], goal: tuple[list[int], list[int]],
     for q, op in enumerate(task.actions):
         need = {i: 0 for i in op.pre_pos_atoms} | {i: 1 for i in op.pre_neg_atoms}
         post: dict[int, int] = {}
-        for e in op.effects:  # unconditional (supported): deletes, then adds
+        for e in op.effects:  # unconditional (the caller checked): deletes, then adds
             post.update({i: 1 for i in e.delete_atoms})
         for e in op.effects:
             post.update({i: 0 for i in e.add_atoms})
@@ -111,14 +106,13 @@ def solve(task: GroundTask, start: list[int], goal: tuple[list[int], list[int]],
             process.wait()
             raise
     seconds = time.perf_counter() - t0
-    done = subprocess.CompletedProcess(command, process.returncode, out, err)
-    if done.returncode in UNSOLVABLE:
+    if process.returncode in UNSOLVABLE:
         return PlanAnswer("unsolvable", None, None, 0, seconds)
-    if done.returncode in OUT_OF_TIME:
+    if process.returncode in OUT_OF_TIME:
         return PlanAnswer("budget", None, None, 0, seconds)
-    if done.returncode not in SOLVED or not plan_file.is_file():
-        last = next((line for line in reversed((done.stderr + done.stdout).splitlines()) if line.strip()), "")
-        raise RuntimeError(f"Fast Downward exited with {done.returncode}" + (f": {last.strip()}" if last else ""))
+    if process.returncode not in SOLVED or not plan_file.is_file():
+        last = next((line for line in reversed((err + out).splitlines()) if line.strip()), "")
+        raise RuntimeError(f"Fast Downward exited with {process.returncode}" + (f": {last.strip()}" if last else ""))
     names = re.findall(r"^\((\S+?)\s*\)", plan_file.read_text(), re.M)
     plan = tuple(task.actions[int(re.match(r"a(\d+)", n).group(1))].name for n in names)
     return PlanAnswer("solved", sum(costs[n] for n in names), plan, 0, seconds)

@@ -145,9 +145,11 @@ def _ground(domain: str, problem: str, actions: Iterable[str] | None,
         effects += tuple((tuple(lit(c) for c in cond), lit(a)[0], True)
                          for cond, a in inst.del_effects)
         raw = RawAction(fd_action_name(inst.name), int(inst.cost), tuple(lit(p) for p in inst.precondition), effects)
-        if raw not in seen:  # one name may stand for several actions (a disjunction split), never drop those
+        if relevant is not None:  # only relevance's copies repeat an action; one name may still stand for
+            if raw in seen:       # several different actions (a disjunction split): those all stay
+                continue
             seen.add(raw)
-            raw_actions.append(raw)
+        raw_actions.append(raw)
     raw_actions.sort(key=lambda a: a.name)
     return RawGrounding(
         fluent_atoms=tuple(fluent_atoms),

@@ -28,6 +28,7 @@ recursively, covered by the ground actions.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Iterable, Literal
 
@@ -52,7 +53,7 @@ class Effect:
     add_atoms: tuple[int, ...]
     delete_atoms: tuple[int, ...]
 
-    @property
+    @cached_property
     def conditional(self) -> bool:
         return bool(self.cond_pos_atoms or self.cond_neg_atoms)
 
@@ -130,24 +131,24 @@ class GroundTask:
         gp: list[int] = []
         gn: list[int] = []
         st = _Normalised(state)
-        for raw in goal_pos:
-            a = normalize_atom(raw)
-            i = self.atom_index.get(a)
-            if i is not None:
-                gp.append(i)
-                continue
-            holds = self._constant_truth(a, st)
-            if not holds:
-                return None
-        for raw in goal_neg:
-            a = normalize_atom(raw)
-            i = self.atom_index.get(a)
-            if i is not None:
-                gn.append(i)
-                continue
-            if self._constant_truth(a, st):
-                return None
+        for atoms, found, wanted in ((goal_pos, gp, True), (goal_neg, gn, False)):
+            for raw in atoms:
+                a = normalize_atom(raw)
+                i = self.atom_index.get(a)
+                if i is not None:
+                    found.append(i)
+                elif self._constant_truth(a, st) != wanted:
+                    return None
         return gp, gn
+
+    def observed_ops(self, observations: Iterable[str]) -> tuple[frozenset[int], ...]:
+        """For each observed action name, the ground ops of that name (none: it is not in the task)."""
+        return tuple(frozenset(self.ops_by_name.get(normalize_atom(o), ())) for o in observations)
+
+    @cached_property
+    def conditional(self) -> bool:
+        """Whether some op has a conditional effect (Fast Downward's LM-cut takes none)."""
+        return any(e.conditional for op in self.actions for e in op.effects)
 
     def _constant_truth(self, a: str, state) -> bool:
         """Truth of an atom no ground action can change (outside ``atoms``)."""

@@ -48,7 +48,7 @@ from ..scenario.pddl import PddlModel
 from .cost_difference import cost_with_observations, cost_without_observations
 from .fd_translate import Unsupported
 from . import compiled_observations
-from .atom_text import normalize_atom, parse_atom
+from .atom_text import parse_atom
 from .grounded import GroundTask, PlanAnswer, UngroundedAtom, ground_task
 from .relevance import Targets
 from .search import optimal_plan
@@ -130,7 +130,6 @@ class Planner:
     _unsupported: str | None = field(default=None, repr=False)
     _covered: set = field(default_factory=set, repr=False)  # states the current grounding is known to cover
     _targets: Targets | None = field(default=None, repr=False)  # what the current grounding serves
-    _handover: tuple | None = field(default=None, repr=False)  # (task, whether Fast Downward takes it compiled)
 
     # -- the public queries -------------------------------------------------------------
     def pddl_state(self, state: Atoms) -> Atoms:
@@ -170,10 +169,7 @@ class Planner:
                                             f"observations compiled into the task need the in-process planner: {self._unsupported}")
                 pos, neg = _goal_atoms(goal)
                 answers = []
-                if self._handover is None or self._handover[0] is not task:
-                    self._handover = (task, compiled_observations.supported(task))
-                handover = self._handover[1]
-                budget = min(self.node_budget, OBSERVED_NODE_BUDGET) if handover else sys.maxsize
+                budget = sys.maxsize if task.conditional else min(self.node_budget, OBSERVED_NODE_BUDGET)
                 for must, search in ((True, cost_with_observations), (False, cost_without_observations)):
                     left = self.timeout - (time.perf_counter() - start)
                     answer = search(task, pddl_state, pos, neg, tuple(observations), budget, max(left, 0.0))
@@ -203,11 +199,13 @@ class Planner:
         added (once per new atom or target: the grounding is kept)."""
         if self._unsupported is not None:
             return None
-        if self._targets is None or not self._targets.covers(need):
-            seed = Targets(frozenset()) if self._targets is None else self._targets
-            for goal in self.goals if self._targets is None else ():
-                seed = seed | _targets(goal)
-            self._targets = seed | need
+        if self._targets is None:  # the first grounding: every goal announced, and this query
+            self._targets = need
+            for goal in self.goals:
+                self._targets |= _targets(goal)
+            self._task = None
+        elif not self._targets.covers(need):
+            self._targets |= need
             self._task = None
         elif state in self._covered:
             return self._task
@@ -279,7 +277,7 @@ class Planner:
             return PlanAnswer("budget", None, None, 0, time.perf_counter() - start)
         pos, neg = _goal_atoms(goal)
         goal_ids = task.goal_indices(pos, neg, state)
-        obs_ids = tuple(frozenset(task.ops_by_name.get(normalize_atom(o), ())) for o in observations)
+        obs_ids = task.observed_ops(observations)
         if goal_ids is None or set(goal_ids[0]) & set(goal_ids[1]) or (must and not all(obs_ids)):
             return PlanAnswer("unsolvable", None, None, 0, 0.0)  # a goal with p and not p, or an impossible observation
         goal_ids = (sorted(set(goal_ids[0])), sorted(set(goal_ids[1])))

@@ -27,7 +27,6 @@ import time
 from collections import deque
 from typing import Iterable
 
-from .atom_text import normalize_atom
 from .grounded import GroundTask, PlanAnswer
 
 TIES = """Among the cheapest plans the search returns the one whose action names, read
@@ -186,8 +185,7 @@ def solve(task: GroundTask, state: Iterable[str], goal_pos: Iterable[str],
     obs_ids: tuple[frozenset[int], ...] = ()
     forced: tuple[int, ...] = ()
     if obs_mode is not None:
-        obs_norm = tuple(_norm_action(o) for o in observations)
-        obs_ids = tuple(frozenset(task.ops_by_name.get(o, ())) for o in obs_norm)
+        obs_ids = task.observed_ops(observations)
         forced = tuple(sorted(set().union(*obs_ids))) if obs_ids else ()
     comp = compile_for(task, frozenset(goal[0]) | frozenset(goal[1]), forced)
     start = comp.project(start_idx)
@@ -212,11 +210,6 @@ def solve(task: GroundTask, state: Iterable[str], goal_pos: Iterable[str],
             rest[i] = rest[i + 1] + min(task.actions[k].cost for k in obs_ids[i])
     return _run(task, comp, start, gp, gn, (obs_ids, obs_mode == "obs"), rest,
                 node_budget, time_budget, t0)
-
-
-def _norm_action(name: str) -> str:
-    """``"(act a b)"`` / ``"act(a, b)"`` -> ``"act(a,b)"``."""
-    return normalize_atom(name)
 
 
 def _run(task, comp, start, gp, gn, obs, rest, node_budget, time_budget, t0) -> PlanAnswer:
@@ -299,9 +292,8 @@ def _run(task, comp, start, gp, gn, obs, rest, node_budget, time_budget, t0) -> 
                     return done("solved", nk, g + c)
                 frontier.append((nk, g + c))
         return done("unsolvable")
-    h = (lambda key: rest[key >> n]) if rest is not None else (lambda key: 0)
     dist = {start: 0}
-    heap = [(h(start), 0, 0, start)]  # (g + h, discovery order, g, key): equal ones in the order found
+    heap = [(rest[start >> n] if rest else 0, 0, 0, start)]  # (g + h, discovery order, g, key): equal ones in the order found
     found = 0
     while heap:
         _, _, g, key = heapq.heappop(heap)
@@ -319,7 +311,7 @@ def _run(task, comp, start, gp, gn, obs, rest, node_budget, time_budget, t0) -> 
                 dist[nk] = ng
                 parent[nk] = (key, k_op)
                 found += 1
-                heapq.heappush(heap, (ng + h(nk), found, ng, nk))
+                heapq.heappush(heap, (ng + rest[nk >> n] if rest else ng, found, ng, nk))
     return done("unsolvable")
 
 
