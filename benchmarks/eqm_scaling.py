@@ -31,7 +31,8 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
 from naive_eqm import NaiveEqM  # noqa: E402
-from proactive_logic.engines.reference import ReferenceEngine
+from proactive_logic.engines.arrays import ArrayEngine  # noqa: E402
+from proactive_logic.engines.reference import ReferenceEngine  # noqa: E402
 from proactive_logic.model.opportunity import choose  # noqa: E402
 from proactive_logic.model.system import ExplicitState, ExplicitSystem  # noqa: E402
 from proactive_logic.model.opportunity import Opportunity  # noqa: E402
@@ -61,12 +62,7 @@ def layered_system(states: int, branching: int, actions: int, layers: int, seed:
 
 
 def time_memoised(system: ExplicitSystem, state: str, horizon: int, repeat: int) -> tuple[float, object]:
-    times, result = [], None
-    for _ in range(repeat):
-        start = time.perf_counter()
-        result = ReferenceEngine(system).evaluate(state, horizon)
-        times.append(time.perf_counter() - start)
-    return statistics.median(times), result
+    return _median_time(lambda: ReferenceEngine(system), state, horizon, repeat)
 
 
 def time_naive(system: ExplicitSystem, state: str, horizon: int) -> tuple[float, object]:
@@ -124,18 +120,30 @@ def solvers_versus_reference(args) -> None:
                   flush=True)
 
 
+def compact_copy(system: ExplicitSystem) -> ExplicitSystem:
+    """The same system in the compact storage of large files (written and read back, not timed)."""
+    from proactive_logic.io.explicit_json import dumps_explicit_system, parse_explicit_system
+
+    return parse_explicit_system(dumps_explicit_system(system), fast=True)
+
+
 def memo_versus_naive(args) -> None:
 
-    print(f"branching {args.branching}, {args.actions} action schemes, {args.layers} layers; times are medians of {args.repeat} (naive: 1 run)")
-    print(f"{'states':>8} {'K':>2} {'|F^K(s)|':>9} {'memoised s':>11} {'naive s':>10} {'naive/memo':>11}")
+    print(f"branching {args.branching}, {args.actions} action schemes, {args.layers} layers; times are medians of {args.repeat} "
+          "(naive: 1 run); the array path on the compact storage of large files, a fresh engine per run")
+    print(f"{'states':>8} {'K':>2} {'|F^K(s)|':>9} {'memoised s':>11} {'array s':>9} {'naive s':>10} {'naive/memo':>11} "
+          f"{'naive/array':>12}")
     for n in args.states:
         system = layered_system(n, args.branching, args.actions, args.layers)
+        compact = compact_copy(system)
         start_state = next(iter(system.states))
         last_naive = None
         for k in args.horizons:
             memo_t, ev = time_memoised(system, start_state, k, args.repeat)
+            array_t, ev_a = _median_time(lambda: ArrayEngine(compact), start_state, k, args.repeat)
+            assert (ev_a.eq, ev_a.chosen, ev_a.opportunities) == (ev.eq, ev.chosen, ev.opportunities)
             size = len(ReferenceEngine(system).future(start_state, k))
-            naive_cell, ratio_cell = "skipped", ""
+            naive_cell, ratio_cell, array_ratio = "skipped", "", ""
             estimate = None if last_naive is None else last_naive * args.branching * 4
             if estimate is None or estimate < args.naive_budget:
                 naive_t, (eq, chosen) = time_naive(system, start_state, k)
@@ -143,7 +151,9 @@ def memo_versus_naive(args) -> None:
                 assert chosen is None or chosen.degree == ev.chosen.degree
                 last_naive = naive_t
                 naive_cell, ratio_cell = f"{naive_t:10.3f}", f"{naive_t / memo_t:10.1f}x"
-            print(f"{n:>8} {k:>2} {size:>9} {memo_t:>11.4f} {naive_cell:>10} {ratio_cell:>11}", flush=True)
+                array_ratio = f"{naive_t / array_t:11.1f}x"
+            print(f"{n:>8} {k:>2} {size:>9} {memo_t:>11.4f} {array_t:>9.4f} {naive_cell:>10} {ratio_cell:>11} {array_ratio:>12}",
+                  flush=True)
 
 
 if __name__ == "__main__":

@@ -18,6 +18,7 @@ class EngineName(StrEnum):
     """The EqM engines (``--engine``; ``crosscheck --engines``)."""
 
     REFERENCE = "reference"
+    VECTOR = "vector"
     ASP = "asp"
     ASP_FACTORED = "asp-factored"
     SMT = "smt"
@@ -41,8 +42,13 @@ def engine_name(engine: str, encoding: str = AspEncoding.EXPLICIT) -> EngineName
     return name
 
 
-CLI_ENGINES = (EngineName.REFERENCE, EngineName.ASP, EngineName.SMT)
+CLI_ENGINES = (EngineName.REFERENCE, EngineName.VECTOR, EngineName.ASP, EngineName.SMT)
 """The spellings ``--engine`` takes (the factored encoding is ``--asp-encoding``)."""
+
+CROSSCHECK_ENGINES = (EngineName.REFERENCE, EngineName.ASP, EngineName.ASP_FACTORED, EngineName.SMT)
+"""``crosscheck``'s default engines (``asp-factored`` for scenarios only): the
+definition and the two solvers; the vector engine is checked against the
+reference by the test suite and by ``--engines reference,vector``."""
 
 
 class Mode(StrEnum):

@@ -1,5 +1,6 @@
 import os
 import sys
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -10,6 +11,9 @@ sys.path.insert(0, str(Path(__file__).parent))
 settings.register_profile("ci", max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("dev", max_examples=60, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+# the parsed-PDDL cache (proactive_logic/scenario/pddl_data.py) of this run, apart from the user's
+os.environ.setdefault("PROACTIVE_CACHE_DIR", tempfile.mkdtemp(prefix="proactive-test-cache-"))
 
 ROOT = Path(__file__).resolve().parent.parent
 HIKING = ROOT / "examples" / "hiking"

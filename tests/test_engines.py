@@ -11,6 +11,8 @@ from proactive_logic.model.conventions import DEFAULT, INF_EMPTY_ONE, STUTTERING
 from proactive_logic.engines.reference import ReferenceEngine
 from proactive_logic.model.system import ExplicitState, ExplicitSystem
 from proactive_logic.engines.smt import SmtEngine
+from proactive_logic.engines.arrays import ArrayEngine
+from proactive_logic.engines.vector import VectorEngine
 from strategies import explicit_systems
 
 F = Fraction
@@ -77,6 +79,14 @@ class TestReference(EngineContract):
     make = staticmethod(lambda s, c: ReferenceEngine(s, c))
 
 
+class TestVector(EngineContract):
+    make = staticmethod(lambda s, c: VectorEngine(s, c))
+
+
+class TestArray(EngineContract):
+    make = staticmethod(lambda s, c: ArrayEngine(s, c) if isinstance(s, ExplicitSystem) else VectorEngine(s, c))
+
+
 class TestAsp(EngineContract):
     make = staticmethod(lambda s, c: AspEngine(s, c))
 
@@ -102,6 +112,28 @@ def test_asp_equals_reference_on_random_systems(sys_, conventions):
     asp.prepare(list(sys_.states), sys_.lookahead)  # all states in one solve
     for s in sys_.states:
         same_values(reference, asp, s, sys_.lookahead)
+
+
+@settings(max_examples=300)
+@given(explicit_systems(max_states=7, max_actions=4), CONVENTIONS)
+def test_vector_equals_reference_on_random_systems(sys_, conventions):
+    reference, vector = ReferenceEngine(sys_, conventions), VectorEngine(sys_, conventions)
+    for s in sys_.states:
+        same_values(reference, vector, s, sys_.lookahead)
+        assert vector.evaluate(s, sys_.lookahead).opportunities == reference.evaluate(s, sys_.lookahead).opportunities
+
+
+@settings(max_examples=300)
+@given(explicit_systems(max_states=7, max_actions=4), CONVENTIONS, st.booleans())
+def test_the_array_path_equals_reference_on_random_systems(sys_, conventions, compact):
+    if compact:   # the storage of large files
+        from proactive_logic.io.explicit_json import dumps_explicit_system, parse_explicit_system
+
+        sys_ = parse_explicit_system(dumps_explicit_system(sys_), fast=True)
+    reference, arrays = ReferenceEngine(sys_, conventions), ArrayEngine(sys_, conventions)
+    for s in sys_.states:
+        same_values(reference, arrays, s, sys_.lookahead)
+        assert arrays.evaluate(s, sys_.lookahead).opportunities == reference.evaluate(s, sys_.lookahead).opportunities
 
 
 @settings(max_examples=int(__import__("os").environ.get("SMT_EXAMPLES", 300)))

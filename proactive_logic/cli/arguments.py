@@ -122,8 +122,9 @@ def _check(sub) -> None:
     p.add_argument("--facts-out", metavar="FILE",
                    help="write the loop and the formula as facts for encodings/asp/loop.lp, "
                         "to run with clingo alone (see encodings/README.md)")
-    engine_options(p, "which engine computes EqM's choices (default: reference; the replay always uses reference)",
-                   show_encoding=False)
+    engine_options(p, "which engine computes EqM's choices (default: vector, the reference engine's definitions "
+                      "per state for all actions; the replay always uses reference)", show_encoding=False,
+                   default=EngineName.VECTOR)
     conventions_option(p)
     solver_timeout_option(p)
     json_option(p)

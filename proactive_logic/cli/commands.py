@@ -23,7 +23,7 @@ from ..scenario.loading import load, load_scenario
 from ..scenario.system import ScenarioSystem
 from ..verify.crosscheck import crosscheck
 from ..verify.reproduce import reproduce
-from ..vocabulary import AspEncoding, EngineName, PictureFormat, words
+from ..vocabulary import CROSSCHECK_ENGINES, AspEncoding, EngineName, PictureFormat, words
 from .common import answer, conventions_of, engine_of, lookahead_of, pipeline_of, print_json, start_of, write_output
 
 
@@ -93,7 +93,7 @@ def cmd_crosscheck(args: argparse.Namespace) -> int:
     if args.engines:
         names = [n.strip() for n in args.engines.split(",")]
     else:
-        names = [n for n in EngineName if loaded.scenario is not None or n is not EngineName.ASP_FACTORED]
+        names = [n for n in CROSSCHECK_ENGINES if loaded.scenario is not None or n is not EngineName.ASP_FACTORED]
     engines = [make_engine(n, loaded.system, conventions_of(args), timeout=args.solver_timeout) for n in names]
     states = loaded.all_states()
     with Progress(len(states), "crosscheck") as progress:

@@ -147,8 +147,8 @@ def solver_timeout_option(p: argparse.ArgumentParser) -> None:
 
 
 def engine_options(p: argparse.ArgumentParser, help: str = "which engine computes (default: reference)",
-                   show_encoding: bool = True) -> None:
-    p.add_argument("--engine", choices=CLI_ENGINES, default="reference", help=help)
+                   show_encoding: bool = True, default: str = "reference") -> None:
+    p.add_argument("--engine", choices=CLI_ENGINES, default=default, help=help)
     p.add_argument("--asp-encoding", choices=tuple(AspEncoding), default=AspEncoding.EXPLICIT,
                    help="with --engine asp: the explicit or the factored encoding (scenarios only)"
                    if show_encoding else argparse.SUPPRESS)

@@ -78,15 +78,33 @@ def _bindings(condition: Condition, pddl) -> Iterator[dict[str, str]]:
         yield dict(zip(names, values))
 
 
+def _distinct(items) -> list:
+    """The items without repeats, in their order."""
+    return list(dict.fromkeys(items))
+
+
 def factored_facts(system: ScenarioSystem, state) -> str:
-    """The scenario as facts for ``factored.lp``, with ``state`` as the current state."""
+    """The scenario as facts for ``factored.lp``, with ``state`` as the current state.
+
+    When the scenario has a view (:attr:`ScenarioSystem.eqm_view`) the facts
+    are those of the quotient: the current state is its view, and effects
+    keep only the atoms the view keeps (nothing reads the others), so the
+    states clingo generates are views -- the same F^k, Bnf and Opp_i, far
+    fewer states when most atoms are read by nothing (which objects the
+    human gathered, on the generated scenarios).  Branches (outcomes) that
+    are equal once so kept are given once: a state's successors (results)
+    are a set, and the encoding names a successor by its choice of branches."""
     sc = system.scenario
     d = system.des_denominator()
+    view = system.eqm_view
 
     def scaled(v):
         return scale(v, d)
 
-    lines = [f"init({_s(a)})." for a in sorted(state)]
+    def kept(atoms):
+        return sorted(atoms if view is None else (a for a in atoms if view.keeps(a)))
+
+    lines = [f"init({_s(a)})." for a in kept(state)]
     n = 0
     for rule in sc.free_run:
         for binding in _bindings(rule.condition, sc.pddl):
@@ -97,11 +115,13 @@ def factored_facts(system: ScenarioSystem, state) -> str:
                 lines.extend(f"fat({f},{t})." for t in sorted(rule.at))
             for lit in rule.condition.literals:
                 lines.append(f"{'fpos' if lit.positive else 'fneg'}({f},{_s(lit.pattern.ground(binding))}).")
-            for j, effect in enumerate(rule.branches):
-                add, delete = effect.ground(binding)
+            # equal branches are one choice: the successors are a set of states
+            branches = _distinct((tuple(kept(a)), tuple(kept(d))) for a, d in
+                                 (effect.ground(binding) for effect in rule.branches))
+            for j, (add, delete) in enumerate(branches):
                 lines.append(f"fbranch({f},{j}).")
-                lines.extend(f"fadd({f},{j},{_s(a)})." for a in sorted(add))
-                lines.extend(f"fdel({f},{j},{_s(a)})." for a in sorted(delete))
+                lines.extend(f"fadd({f},{j},{_s(a)})." for a in add)
+                lines.extend(f"fdel({f},{j},{_s(a)})." for a in delete)
     lines.append(f"ninstances({n}).")
     if sc.clock is not None:
         c = sc.clock
@@ -127,10 +147,10 @@ def factored_facts(system: ScenarioSystem, state) -> str:
             if ground.pddl.conditional:
                 raise SolverUnsupported("asp (factored)", f"action {action} has conditional effects")
             outcomes = ((frozenset(a for _, a in ground.pddl.add), frozenset(a for _, a in ground.pddl.delete)),)
-        for o, (add, delete) in enumerate(outcomes):
+        for o, (add, delete) in enumerate(_distinct((tuple(kept(a)), tuple(kept(d - a))) for a, d in outcomes)):
             lines.append(f"outcome({_s(action)},{o}).")
-            lines.extend(f"oadd({_s(action)},{o},{_s(a)})." for a in sorted(add))
-            lines.extend(f"odel({_s(action)},{o},{_s(a)})." for a in sorted(delete - add))
+            lines.extend(f"oadd({_s(action)},{o},{_s(a)})." for a in add)
+            lines.extend(f"odel({_s(action)},{o},{_s(a)})." for a in delete)
     des = sc.desirability
     lines.append(f"dcombine({des.combine}). ddefault({scaled(des.default)}).")
     for i, rule in enumerate(des.rules, 1):

@@ -1,5 +1,7 @@
-"""One interface, several engines: ``reference``, ``asp`` (explicit encoding),
-``asp-factored`` and ``smt`` (:class:`~proactive_logic.vocabulary.EngineName`).
+"""One interface, several engines: ``reference`` (the definitions), ``vector``
+(the same definitions per state for all actions, :mod:`.vector`), ``asp``
+(explicit encoding), ``asp-factored`` and ``smt``
+(:class:`~proactive_logic.vocabulary.EngineName`).
 
 Each has ``name``, ``pool(state, K)`` (every Opp_i(a, s, k) of the pool with
 its benefit term) and ``evaluate(state, K)``, which is
@@ -15,7 +17,8 @@ from typing import Iterable, Protocol
 from ..errors import InputError
 from ..model.conventions import DEFAULT, Conventions
 from ..model.opportunity import Evaluation, Opportunity
-from ..model.system import DynamicSystem, StateKey
+from ..model.compact import CompactStates
+from ..model.system import DynamicSystem, ExplicitSystem, StateKey
 from ..scenario.system import ScenarioSystem
 from ..vocabulary import AspEncoding, EngineName, words
 from .reference import ReferenceEngine
@@ -47,6 +50,14 @@ def make_engine(name: str, system: DynamicSystem, conventions: Conventions = DEF
         raise InputError(None, "engine", refused)
     if engine is EngineName.REFERENCE:
         return ReferenceEngine(system, conventions)
+    if engine is EngineName.VECTOR:
+        from .arrays import ARRAY_STATES, ArrayEngine
+        from .vector import VectorEngine
+
+        if (isinstance(system, ExplicitSystem) and isinstance(system.states, CompactStates)
+                and len(system.states) >= ARRAY_STATES):
+            return ArrayEngine(system, conventions)      # the array path: large files are stored compactly
+        return VectorEngine(system, conventions)
     if engine in (EngineName.ASP, EngineName.ASP_FACTORED):
         from .asp import AspEngine
 

@@ -24,7 +24,7 @@ from typing import Iterator
 from ..errors import ModelError
 from ..exact import scale
 from ..model.conventions import DEFAULT, INAPPLICABLE_BENEFIT, Conventions, DeadEnd, pool_indices
-from ..model.opportunity import Evaluation, Opportunity, evaluation_from_pool
+from ..model.opportunity import Evaluation, Opportunity, evaluation_from_ranked
 from ..model.system import ActionName, DynamicSystem, StateKey
 
 
@@ -48,12 +48,14 @@ class ReferenceEngine:
         self._inapplicable = self._scaled(INAPPLICABLE_BENEFIT, "INAPPLICABLE_BENEFIT")
         self._futures: dict[tuple[StateKey, int], frozenset] = {}
         self._des: dict[StateKey, int] = {}
+        self._scaled_des: dict[Fraction, int] = {}
         self._min_des: dict[tuple[StateKey, int], int | None] = {}
         self._bnf: dict[tuple[ActionName, StateKey, int], int] = {}
         self._bnf0: dict[ActionName, dict[StateKey, int]] = {}
         self._undes_agg: dict[tuple[StateKey, int], tuple[int, int]] = {}
         self._action_agg: dict[tuple[ActionName, StateKey, int], tuple[int, int, int, int]] = {}
         self._future_undes: dict[tuple[StateKey, int], list[tuple[StateKey, int]]] = {}
+        self._evaluations: dict[tuple[StateKey, int], Evaluation] = {}
 
     def _scaled(self, value: Fraction, what: str) -> int:
         try:
@@ -68,7 +70,11 @@ class ReferenceEngine:
     def _des_int(self, state: StateKey) -> int:
         value = self._des.get(state)
         if value is None:
-            value = self._des[state] = self._scaled(self.system.des(state), f"Des({self.system.label(state)})")
+            des = self.system.des(state)
+            value = self._scaled_des.get(des)      # a scenario's Des takes few distinct values
+            if value is None:
+                value = self._scaled_des[des] = self._scaled(des, f"Des({self.system.label(state)})")
+            self._des[state] = value
         return value
 
     def des(self, state: StateKey) -> Fraction:
@@ -194,30 +200,30 @@ class ReferenceEngine:
         return found
 
     # -- opportunities ----------------------------------------------------------
-    def opportunity(self, kind: int, action: ActionName, state: StateKey, k: int) -> Opportunity:
-        """``Opp_kind(action, state, k)`` with its benefit term."""
+    def _degree(self, kind: int, action: ActionName, state: StateKey, k: int) -> tuple[int, int]:
+        """``(degree, benefit term)`` of ``Opp_kind(action, state, k)``, as integers over ``D``."""
         undes_now = self._one - self._des_int(state)
         if kind == 0:
             if k != 0:
                 raise ValueError("Opp_0 is defined for k = 0 only")
             benefit = self._bnf_int(action, state, 0)
-            degree = min(undes_now, benefit)
-        elif 1 <= kind <= 4:
+            return min(undes_now, benefit), benefit
+        if 1 <= kind <= 4:
             max_b, min_b, max_m, min_m = self._action_aggregates(action, state, k)
             if kind == 1:
-                benefit, degree = max_b, min(undes_now, max_b)
-            elif kind == 2:
-                benefit, degree = min_b, min(undes_now, min_b)
-            elif kind == 3:
-                benefit, degree = max_b, max_m
-            else:
-                benefit, degree = min_b, min_m
-        elif kind in (5, 6):
+                return min(undes_now, max_b), max_b
+            if kind == 2:
+                return min(undes_now, min_b), min_b
+            return (max_m, max_b) if kind == 3 else (min_m, min_b)
+        if kind in (5, 6):
             max_u, min_u = self._undesirability(state, k)
             benefit = self._bnf_int(action, state, k)
-            degree = min(max_u if kind == 5 else min_u, benefit)
-        else:
-            raise ValueError(f"there is no opportunity type {kind}")
+            return min(max_u if kind == 5 else min_u, benefit), benefit
+        raise ValueError(f"there is no opportunity type {kind}")
+
+    def opportunity(self, kind: int, action: ActionName, state: StateKey, k: int) -> Opportunity:
+        """``Opp_kind(action, state, k)`` with its benefit term."""
+        degree, benefit = self._degree(kind, action, state, k)
         return Opportunity(kind, action, state, k, self._fraction(degree), self._fraction(benefit))
 
     def degree(self, kind: int, action: ActionName, state: StateKey, k: int) -> Fraction:
@@ -229,6 +235,34 @@ class ReferenceEngine:
             for action in self.system.actions:
                 yield self.opportunity(kind, action, state, k)
 
+    def _ranked(self, state: StateKey, lookahead: int) -> list[tuple]:
+        """The inferred opportunities of the pool as integer records
+        ``(-degree, kind, -benefit, k, action)``, best first: over the common
+        denominator these order exactly as :meth:`Opportunity.sort_key` does
+        (the source is EqM's for all).  The same degrees as :meth:`_degree`,
+        computed per action and k once for the types that share their terms."""
+        degree = self._degree
+        records = []
+        for action in self.system.actions:
+            d, b = degree(0, action, state, 0)
+            if d > 0:
+                records.append((-d, 0, -b, 0, action))
+            for k in range(1, lookahead + 1):
+                for kind in range(1, 7):
+                    d, b = degree(kind, action, state, k)
+                    if d > 0:
+                        records.append((-d, kind, -b, k, action))
+        records.sort()
+        return records
+
+    def _opportunity_of(self, state: StateKey):
+        fraction = self._fraction
+
+        def make(record: tuple) -> Opportunity:
+            neg_degree, kind, neg_benefit, k, action = record
+            return Opportunity(kind, action, state, k, fraction(-neg_degree), fraction(-neg_benefit))
+        return make
+
     def opportunities(self, state: StateKey, lookahead: int) -> list[Opportunity]:
         """The inferred opportunities (degree > 0), best first."""
         return list(self.evaluate(state, lookahead).opportunities)
@@ -238,7 +272,16 @@ class ReferenceEngine:
         return self.evaluate(state, lookahead).eq
 
     def evaluate(self, state: StateKey, lookahead: int) -> Evaluation:
-        return evaluation_from_pool(state, lookahead, self.pool(state, lookahead))
+        """The evaluation of the pool at ``state``, once per (state, K): the
+        integer records are ranked, and an :class:`Opportunity` is made only
+        for the chosen one until the others are read."""
+        key = (state, lookahead)
+        found = self._evaluations.get(key)
+        if found is None:
+            ranked = self._ranked(state, lookahead)
+            found = self._evaluations[key] = evaluation_from_ranked(
+                state, lookahead, ranked[0] if ranked else None, lambda: ranked, self._opportunity_of(state))
+        return found
 
     def eqm(self, state: StateKey, lookahead: int) -> Opportunity | None:
         """Algorithm 2: the chosen opportunity when ``Eq(s, K) < 1``, else ``None``."""

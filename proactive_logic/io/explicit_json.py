@@ -19,6 +19,7 @@ renamed say ``horizon``, which is read the same (both at once is an error).
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 from typing import Any
 
@@ -26,10 +27,12 @@ from ..errors import InputError, ModelError
 from ..exact import format_degree, parse_degree
 from ..model.system import ExplicitState, ExplicitSystem
 from ..model.atoms import split_atom
-from .files import as_written, old_spelling, read_text, write_atomically
+from .files import as_written, old_spelling, read_bytes, write_atomically
 
 FORMAT = "proactive-logic/explicit-system@1"
 _KEYS = {"format", "states", "free_run", "actions", "lookahead", "horizon"}
+FAST_BYTES = 2_000_000
+"""From this size on a file is read by the compact reader (:mod:`.compact_json`)."""
 
 
 class _Number(str):
@@ -50,11 +53,13 @@ def _loads(text: str, file: str) -> Any:
 
 
 def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict:
-    result: dict = {}
-    for key, value in pairs:
-        if key in result:
-            raise ValueError(f"duplicate key {key!r}")
-        result[key] = value
+    result = dict(pairs)
+    if len(result) != len(pairs):
+        seen: set = set()
+        for key, _ in pairs:
+            if key in seen:
+                raise ValueError(f"duplicate key {key!r}")
+            seen.add(key)
     return result
 
 
@@ -88,7 +93,27 @@ def _kind(value: Any) -> str:
     )
 
 
-def parse_explicit_system(text: str, file: str = "<json>") -> ExplicitSystem:
+def parse_explicit_system(text: str | bytes, file: str = "<json>", fast: bool | None = None) -> ExplicitSystem:
+    """The system in ``text``; :class:`InputError` naming the place of the first problem.
+
+    Files of :data:`FAST_BYTES` or more (or ``fast=True``) are read by
+    :func:`proactive_logic.io.compact_json.parse_compact`, which stores the
+    system compactly and reports every problem in the same words
+    (``PROACTIVE_READER=small`` in the environment keeps every file on the
+    reader of small files: the benchmarks' baseline)."""
+    if fast is None:
+        fast = len(text) >= FAST_BYTES and os.environ.get("PROACTIVE_READER") != "small"
+    if fast:
+        from .compact_json import parse_compact
+
+        found = parse_compact(text.encode("utf-8") if isinstance(text, str) else text, file)
+        if found is not None:
+            return found
+    if isinstance(text, bytes):
+        try:
+            text = text.decode("utf-8")
+        except UnicodeDecodeError as error:
+            raise InputError(file, f"byte {error.start}", "not UTF-8 text") from None
     data = _object(_loads(text, file), file, "top level")
     unknown = sorted(set(data) - _KEYS)
     if unknown:
@@ -97,8 +122,44 @@ def parse_explicit_system(text: str, file: str = "<json>") -> ExplicitSystem:
         raise InputError(file, "format", f"expected {FORMAT!r}, got {data.get('format')!r}")
     if "states" not in data:
         raise InputError(file, "top level", "missing key 'states'")
+    states = _states(data["states"], file)
+    free_run = {
+        source: frozenset(_names(targets, file, f"free_run.{source}"))
+        for source, targets in _object(data.get("free_run", {}), file, "free_run").items()
+    }
+    actions = {}
+    for action, mapping in _object(data.get("actions", {}), file, "actions").items():
+        _ground_name(action, file, f"actions.{action}", "action name")
+        actions[action] = _relation(mapping, file, f"actions.{action}")
+    lookahead = _lookahead(data, file)
+    try:
+        return ExplicitSystem(states, free_run, actions, lookahead)
+    except ModelError as error:
+        raise InputError.from_model(file, error) from None
+
+
+def _relation(mapping: Any, file: str, place: str) -> dict[str, frozenset[str]]:
+    return {source: frozenset(_names(targets, file, f"{place}.{source}"))
+            for source, targets in _object(mapping, file, place).items()}
+
+
+def _lookahead(data: dict, file: str) -> int:
+    """K from the top level's ``lookahead`` (or its old spelling), 0 when absent."""
+    key = as_written(data, "lookahead")
+    data = old_spelling(data, "lookahead", "", lambda place, problem: InputError(file, place, problem))
+    lookahead_raw = data.get("lookahead", _Number("0"))
+    if not isinstance(lookahead_raw, _Number) or not lookahead_raw.lstrip("-").isdigit():
+        raise InputError(file, key, f"expected a whole number, got {_kind(lookahead_raw)}")
+    lookahead = int(lookahead_raw)
+    if lookahead < 0:
+        raise InputError(file, key, f"must be >= 0, got {lookahead}")
+    return lookahead
+
+
+def _states(raw: Any, file: str) -> dict[str, ExplicitState]:
+    """The ``states`` object, checked state by state."""
     states: dict[str, ExplicitState] = {}
-    for name, body in _object(data["states"], file, "states").items():
+    for name, body in _object(raw, file, "states").items():
         place = f"states.{name}"
         body = _object(body, file, place)
         extra = sorted(set(body) - {"atoms", "des"})
@@ -118,29 +179,7 @@ def parse_explicit_system(text: str, file: str = "<json>") -> ExplicitSystem:
         except ValueError as error:
             raise InputError(file, f"{place}.des", str(error)) from None
         states[name] = ExplicitState(name, frozenset(atoms), des)
-    free_run = {
-        source: frozenset(_names(targets, file, f"free_run.{source}"))
-        for source, targets in _object(data.get("free_run", {}), file, "free_run").items()
-    }
-    actions = {}
-    for action, mapping in _object(data.get("actions", {}), file, "actions").items():
-        _ground_name(action, file, f"actions.{action}", "action name")
-        actions[action] = {
-            source: frozenset(_names(targets, file, f"actions.{action}.{source}"))
-            for source, targets in _object(mapping, file, f"actions.{action}").items()
-        }
-    key = as_written(data, "lookahead")
-    data = old_spelling(data, "lookahead", "", lambda place, problem: InputError(file, place, problem))
-    lookahead_raw = data.get("lookahead", _Number("0"))
-    if not isinstance(lookahead_raw, _Number) or not lookahead_raw.lstrip("-").isdigit():
-        raise InputError(file, key, f"expected a whole number, got {_kind(lookahead_raw)}")
-    lookahead = int(lookahead_raw)
-    if lookahead < 0:
-        raise InputError(file, key, f"must be >= 0, got {lookahead}")
-    try:
-        return ExplicitSystem(states, free_run, actions, lookahead)
-    except ModelError as error:
-        raise InputError.from_model(file, error) from None
+    return states
 
 
 def _ground_name(value: Any, file: str, place: str, what: str) -> str:
@@ -160,7 +199,7 @@ def _names(targets: Any, file: str, place: str) -> list[str]:
 
 
 def read_explicit_system(path: Path | str) -> ExplicitSystem:
-    return parse_explicit_system(read_text(path), str(path))
+    return parse_explicit_system(read_bytes(path), str(path))
 
 
 def explicit_system_to_dict(system: ExplicitSystem) -> dict:

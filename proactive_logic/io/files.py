@@ -45,6 +45,19 @@ def read_text(path: Path | str) -> str:
         raise InputError(str(path), None, error.strerror or str(error)) from None
 
 
+def read_bytes(path: Path | str) -> bytes:
+    """The bytes of a file (JSON readers decode them), with :func:`read_text`'s errors."""
+    path = Path(path)
+    try:
+        return path.read_bytes()
+    except FileNotFoundError:
+        raise InputError(str(path), None, "no such file") from None
+    except IsADirectoryError:
+        raise InputError(str(path), None, "is a directory, expected a file") from None
+    except OSError as error:
+        raise InputError(str(path), None, error.strerror or str(error)) from None
+
+
 def check_writable(path: Path | str) -> Path:
     """The directory of ``path``, after checking that a file can be written there
     (call it before long work, so that a bad output name fails first)."""

@@ -61,7 +61,11 @@ def check(loop: ClosedLoop, start: StateKey, formula: Formula, length: int | Non
     began = time.perf_counter()
     progress = progress if progress is not None else Progress.silent()
     progress.working_on("exploring the loop (the policy decides at every state)")
-    graph = explore(loop, start, length)
+    loop.on_decide = lambda n: progress.working_on(f"exploring the loop: {n} states decided")
+    try:
+        graph = explore(loop, start, length)
+    finally:
+        loop.on_decide = None
     progress.total = len(graph.positions)
     progress.working_on(f"searching ({checker})")
     trace = find_violation(graph, formula, checker, timeout, progress)

@@ -39,11 +39,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Iterable
+from typing import Callable, Iterable
 
 from ..model.conventions import DEFAULT, Conventions
 from ..model.opportunity import Opportunity
 from ..engines.reference import ReferenceEngine
+from ..engines.vector import VectorEngine
 from ..errors import InputError, ModelError
 from ..ltlf.semantics import Observation
 from ..model.system import DynamicSystem, StateKey
@@ -53,6 +54,7 @@ from ..pipeline.activity import activity, decision_activity
 from ..pipeline.decision import Pipeline
 
 POLICIES = tuple(PolicyName)
+REPORT_EVERY = 50
 
 
 @dataclass(frozen=True)
@@ -103,7 +105,7 @@ class ClosedLoop:
         self.system = system
         self.policy = policy
         self.conventions = conventions
-        self.engine = engine if engine is not None else ReferenceEngine(system, conventions)
+        self.engine = engine if engine is not None else VectorEngine(system, conventions)
         self.pipeline = pipeline
         self.ignorable = frozenset(ignorable)
         self.observe_intention = observe_intention and pipeline is not None
@@ -114,6 +116,8 @@ class ClosedLoop:
             raise ModelError("policy", f"policy {policy.name} needs a scenario with goals and a PDDL domain")
         self._turns: dict[StateKey, Turn] = {}
         self._observations: dict[StateKey, Observation] = {}
+        self.on_decide: Callable[[int], None] | None = None
+        """Told the number of states decided so far, every :data:`REPORT_EVERY` (a progress bar)."""
 
     def fresh(self) -> "ClosedLoop":
         """The same loop decided anew by the reference engine (HIRR's planner and its cache are shared)."""
@@ -127,6 +131,8 @@ class ClosedLoop:
         found = self._turns.get(state)
         if found is None:
             found = self._turns[state] = self._decide(state)
+            if self.on_decide is not None and len(self._turns) % REPORT_EVERY == 0:
+                self.on_decide(len(self._turns))
         return found
 
     def _decide(self, state: StateKey) -> Turn:

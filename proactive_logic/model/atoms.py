@@ -15,7 +15,7 @@ it is used in a negative literal or an effect.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Iterator, Mapping
 
@@ -34,10 +34,10 @@ class Pattern:
 
     predicate: str
     args: tuple[str, ...]
+    variables: frozenset[str] = field(init=False, repr=False, compare=False)
 
-    @property
-    def variables(self) -> frozenset[str]:
-        return frozenset(a for a in self.args if a.startswith("?"))
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "variables", frozenset(a for a in self.args if a.startswith("?")))
 
     def ground(self, binding: Binding) -> str:
         return ground_text(self.predicate, tuple(binding.get(a, a) for a in self.args))
@@ -96,12 +96,20 @@ def parse_literal(text: object, place: str) -> PatternLiteral:
     return PatternLiteral(Pattern(predicate, args), positive)
 
 
-def index_atoms(atoms: frozenset[str]) -> dict[str, list[tuple[str, ...]]]:
-    index: dict[str, list[tuple[str, ...]]] = {}
-    for atom in atoms:
-        predicate, args = split_atom(atom)
-        index.setdefault(predicate, []).append(args)
-    return index
+
+
+class _PredicateIndex(dict):
+    """The arguments of a state's atoms by predicate, each predicate indexed
+    when a condition first asks for it."""
+
+    def __init__(self, atoms: frozenset[str]) -> None:
+        super().__init__()
+        self.atoms = atoms
+
+    def __missing__(self, predicate: str) -> list[tuple[str, ...]]:
+        prefix = predicate + "("
+        found = self[predicate] = [split_atom(a)[1] for a in self.atoms if a.startswith(prefix)]
+        return found
 
 
 @dataclass(frozen=True)
@@ -109,6 +117,25 @@ class Condition:
     """A conjunction of literals; :meth:`bindings` lists every way it holds."""
 
     literals: tuple[PatternLiteral, ...]
+    _required: frozenset[str] = field(init=False, repr=False, compare=False)
+    _forbidden: frozenset[str] = field(init=False, repr=False, compare=False)
+    _ground: bool = field(init=False, repr=False, compare=False)
+    _exists: tuple[tuple[str, int], ...] | None = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        # the ground literals, checked as two set tests before any matching
+        ground = [lit for lit in self.literals if not lit.pattern.variables]
+        lifted = [lit for lit in self.literals if lit.pattern.variables]
+        object.__setattr__(self, "_required", frozenset(str(lit.pattern) for lit in ground if lit.positive))
+        object.__setattr__(self, "_forbidden", frozenset(str(lit.pattern) for lit in ground if not lit.positive))
+        object.__setattr__(self, "_ground", not lifted)
+        # positive literals of distinct variables only, none shared (brought(?o)):
+        # each holds when some atom of its predicate and arity is there
+        names = [a for lit in lifted for a in lit.pattern.args]
+        independent = (all(lit.positive for lit in lifted) and all(a.startswith("?") for a in names)
+                       and len(set(names)) == len(names))
+        object.__setattr__(self, "_exists", tuple((lit.pattern.predicate + "(", len(lit.pattern.args))
+                                                  for lit in lifted) if lifted and independent else None)
 
     @classmethod
     def parse(cls, items: object, place: str) -> "Condition":
@@ -136,11 +163,22 @@ class Condition:
         return frozenset(v for lit in self.literals for v in lit.pattern.variables)
 
     def bindings(self, atoms: frozenset[str]) -> Iterator[dict[str, str]]:
-        index = index_atoms(atoms) if any(lit.pattern.variables for lit in self.literals) else None
-        yield from self._extend(0, {}, atoms, index)
+        if not (self._required <= atoms and self._forbidden.isdisjoint(atoms)):
+            return
+        if self._ground:
+            yield {}
+            return
+        yield from self._extend(0, {}, atoms, _PredicateIndex(atoms))
 
     def holds(self, atoms: frozenset[str]) -> bool:
-        return next(self.bindings(atoms), None) is not None
+        if not (self._required <= atoms and self._forbidden.isdisjoint(atoms)):
+            return False
+        if self._ground:
+            return True
+        if self._exists is not None:
+            return all(any(a.startswith(prefix) and a.count(",") + 1 == arity for a in atoms)
+                       for prefix, arity in self._exists)
+        return next(self._extend(0, {}, atoms, _PredicateIndex(atoms)), None) is not None
 
     def _extend(self, i: int, binding: dict[str, str], atoms: frozenset[str], index) -> Iterator[dict[str, str]]:
         if i == len(self.literals):
@@ -152,7 +190,7 @@ class Condition:
             if (pattern.ground(binding) in atoms) == lit.positive:
                 yield from self._extend(i + 1, binding, atoms, index)
             return
-        for args in index.get(pattern.predicate, ()):
+        for args in index[pattern.predicate]:
             if len(args) != len(pattern.args):
                 continue
             new = dict(binding)

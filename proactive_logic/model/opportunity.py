@@ -8,9 +8,10 @@ choice.  Ties are broken by :meth:`Opportunity.sort_key` (see
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
 from fractions import Fraction
-from typing import Iterable
+from typing import Callable, Iterable, Sequence
 
 from ..exact import ONE
 from ..vocabulary import Source
@@ -63,26 +64,45 @@ class Evaluation:
 
     For EqM's own pool ``eq`` is Eq(s, K); for a mode's pooled opportunities
     (HIRR's and EqM's) it is 1 minus the highest degree of that pool.
+    ``opportunities`` and ``argmax`` are built when first read: an engine
+    that ranks integer records (:func:`evaluation_from_ranked`) makes
+    :class:`Opportunity` values only for what is reported.
     """
 
     state: StateKey
     lookahead: int
     eq: Fraction
-    opportunities: tuple[Opportunity, ...]
-    argmax: tuple[Opportunity, ...]
     chosen: Opportunity | None
+    _rank: Callable[[], Sequence] = field(repr=False, compare=False)
+    _make: Callable[[object], Opportunity] = field(repr=False, compare=False)
+
+    @cached_property
+    def opportunities(self) -> tuple[Opportunity, ...]:
+        make = self._make
+        return tuple(make(r) for r in self._rank())
+
+    @cached_property
+    def argmax(self) -> tuple[Opportunity, ...]:
+        return tuple(o for o in self.opportunities if o.degree == self.chosen.degree)  # type: ignore[union-attr]
+
+
+def _identity(o):
+    return o
 
 
 def evaluation_from_pool(state: StateKey, lookahead: int, pool: Iterable[Opportunity]) -> Evaluation:
     """The one definition of ``Eq(s, K) = 1 - max`` degree (1 when nothing is
     inferred) and of the choice (the best inferred opportunity)."""
     inferred = best_first(pool)
-    top = inferred[0].degree if inferred else Fraction(0)
-    return Evaluation(
-        state=state,
-        lookahead=lookahead,
-        eq=ONE - top,
-        opportunities=tuple(inferred),
-        argmax=tuple(o for o in inferred if o.degree == top),
-        chosen=inferred[0] if inferred else None,
-    )
+    return evaluation_from_ranked(state, lookahead, inferred[0] if inferred else None, lambda: inferred, _identity)
+
+
+def evaluation_from_ranked(state: StateKey, lookahead: int, best: object, rank: Callable[[], Sequence],
+                           make: Callable[[object], Opportunity]) -> Evaluation:
+    """The evaluation whose best inferred entry is ``best`` (``None`` when
+    nothing is inferred) and whose inferred entries, best first in the order
+    of :meth:`Opportunity.sort_key`, are ``rank()`` (called when first read);
+    ``make(entry)`` is the entry's :class:`Opportunity` (the identity for a
+    pool of them; an engine may rank integer records ordered as ``sort_key``)."""
+    chosen = make(best) if best is not None else None
+    return Evaluation(state, lookahead, ONE - chosen.degree if chosen is not None else ONE, chosen, rank, make)

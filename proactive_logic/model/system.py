@@ -92,6 +92,10 @@ class ExplicitSystem:
     free_run: Mapping[StateName, frozenset[StateName]]
     action_map: Mapping[ActionName, Mapping[StateName, frozenset[StateName]]]
     lookahead: int = 0
+    validated: bool = field(default=False, repr=False, compare=False)
+    """Set by a loader that has already checked every name and result set
+    (:mod:`proactive_logic.io.explicit_json` on compact storage): the checks
+    below then skip the per-state loops."""
     _actions: tuple[ActionName, ...] = field(init=False, repr=False, compare=False)
     _denominator: int = field(init=False, repr=False, compare=False)
 
@@ -100,6 +104,11 @@ class ExplicitSystem:
             raise ModelError("lookahead", f"must be a whole number >= 0, got {self.lookahead!r}")
         if not self.states:
             raise ModelError("states", "there must be at least one state")
+        object.__setattr__(self, "_actions", tuple(sorted(self.action_map)))
+        compact = getattr(self.states, "des_denominator", None)
+        if self.validated and compact is not None:
+            object.__setattr__(self, "_denominator", compact())
+            return
         for name, state in self.states.items():
             if state.name != name:
                 raise ModelError(f"states.{name}", f"state is named {state.name!r}")
@@ -112,7 +121,6 @@ class ExplicitSystem:
                 self._check_names(f"actions.{action}.{source}", [source, *targets])
                 if not targets:
                     raise ModelError(f"actions.{action}.{source}", "the result set is empty")
-        object.__setattr__(self, "_actions", tuple(sorted(self.action_map)))
         object.__setattr__(self, "_denominator", math.lcm(*(s.des.denominator for s in self.states.values())))
 
     def _check_names(self, place: str, names: list[StateName]) -> None:

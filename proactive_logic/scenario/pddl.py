@@ -13,12 +13,13 @@ from __future__ import annotations
 import hashlib
 import itertools
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Iterator
 
 from ..errors import InputError, UnsupportedInput
 from ..model.atoms import ground_text, split_atom
+from .pddl_data import Expr, PddlData, cached, expression_text as _text, from_problem
 
 StateTest = Callable[[frozenset[str]], bool]
 _LOADED: dict[tuple[str, str, str, str], "PddlModel"] = {}
@@ -34,6 +35,16 @@ class GroundAction:
     add: tuple[tuple[StateTest, str], ...]
     delete: tuple[tuple[StateTest, str], ...]
     conditional: bool = False
+    mentions: frozenset[str] | None = None
+    """Every atom the precondition and the effect conditions read (``None``: not known)."""
+    _fixed: tuple[frozenset[str], frozenset[str]] | None = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        # without conditional effects the change is the same in every state
+        fixed = None
+        if all(test is _always for test, _ in (*self.add, *self.delete)):
+            fixed = (frozenset(a for _, a in self.add), frozenset(a for _, a in self.delete))
+        object.__setattr__(self, "_fixed", fixed)
 
     @property
     def name(self) -> str:
@@ -43,6 +54,9 @@ class GroundAction:
         return self.precondition(atoms)
 
     def apply(self, atoms: frozenset[str]) -> frozenset[str]:
+        if self._fixed is not None:
+            adds, deletes = self._fixed
+            return (atoms - deletes) | adds
         deletes = {a for test, a in self.delete if test(atoms)}
         adds = {a for test, a in self.add if test(atoms)}
         return (atoms - deletes) | adds
@@ -50,6 +64,18 @@ class GroundAction:
 
 def _always(_: frozenset[str]) -> bool:
     return True
+
+
+DNF_TEST_CLAUSES = 16
+"""A precondition whose disjunctive normal form has at most this many clauses
+is tested as set inclusions (the same truth, far fewer calls)."""
+
+
+def _dnf_test(clauses: list[tuple[frozenset[str], frozenset[str]]]) -> StateTest:
+    if len(clauses) == 1:
+        (positive, negative), = clauses
+        return lambda atoms: positive <= atoms and negative.isdisjoint(atoms)
+    return lambda atoms: any(p <= atoms and n.isdisjoint(atoms) for p, n in clauses)
 
 
 def _type_name(up_type) -> str:
@@ -64,9 +90,10 @@ def _location(message: str) -> str | None:
 
 
 class PddlModel:
-    """A parsed domain and problem."""
+    """A parsed domain and problem (:class:`~.pddl_data.PddlData`: what a
+    scenario takes from them), read by unified-planning or from the cache."""
 
-    def __init__(self, domain: Path, problem: Path) -> None:
+    def __init__(self, domain: Path, problem: Path, data: PddlData | None = None) -> None:
         self.domain_file = str(domain)
         self.problem_file = str(problem)
         for path in (domain, problem):
@@ -74,26 +101,37 @@ class PddlModel:
                 raise InputError(str(path), None, "is a directory, expected a PDDL file")
             if not Path(path).is_file():
                 raise InputError(str(path), None, "no such file")
-        from unified_planning.io import PDDLReader  # imported here: a second of start-up
+        self._problem = None
+        data = data if data is not None else self._read(domain, problem)
+        self.data = data
+        self.predicates = data.predicates
+        self.objects = data.objects
+        self.initial_atoms = data.initial_atoms
+        self.actions = data.actions
+        self.action_costs = data.action_costs
+        self._grounded: dict[str, tuple[GroundAction, ...]] = {}
 
-        self.problem = self._parse(PDDLReader, domain, problem)
+    def _read(self, domain: Path, problem: Path) -> PddlData:
+        """Parse with unified-planning (imported here: two seconds of start-up) and check."""
+        from unified_planning.io import PDDLReader
+
+        parsed = self._problem = self._parse(PDDLReader, domain, problem)
         self._check_domain_name(domain, problem)
-        self.predicates: dict[str, tuple[str, ...]] = {}
-        for fluent in self.problem.fluents:
+        for fluent in parsed.fluents:
             if not fluent.type.is_bool_type():
                 raise UnsupportedInput(self.domain_file, f"function {fluent.name}",
                                        "numeric fluents are not supported (only Boolean predicates)")
-            self.predicates[fluent.name] = tuple(_type_name(p.type) for p in fluent.signature)
-        self.objects: dict[str, str] = {o.name: _type_name(o.type) for o in self.problem.all_objects}
-        self._by_type: dict[str, tuple[str, ...]] = {}
-        self.initial_atoms = frozenset(
-            self._atom_of(fluent_exp, {})
-            for fluent_exp, value in self.problem.explicit_initial_values.items()
-            if value.is_true()
-        )
-        self.actions = {a.name: a for a in self.problem.actions}
-        self.action_costs = self._action_costs(self.problem)
-        self._grounded: dict[str, tuple[GroundAction, ...]] = {}
+        return from_problem(parsed, _type_name, self._action_costs(parsed))
+
+    @property
+    def problem(self):
+        """unified-planning's problem (parsed when first asked for: the
+        ``fast-downward-opt`` planner needs it; nothing else does)."""
+        if self._problem is None:
+            from unified_planning.io import PDDLReader
+
+            self._problem = self._parse(PDDLReader, Path(self.domain_file), Path(self.problem_file))
+        return self._problem
 
     def _action_costs(self, problem) -> dict[str, int] | None:
         """Each action's cost under ``(:metric minimize (total-cost))``; ``None``
@@ -131,7 +169,14 @@ class PddlModel:
             return cls(domain, problem)  # the constructor says what is wrong with the files
         found = _LOADED.get(key)
         if found is None:
-            found = _LOADED[key] = cls(domain, problem)
+            def build() -> PddlData:
+                return cls(domain, problem).data
+
+            try:
+                texts = Path(domain).read_bytes(), Path(problem).read_bytes()
+            except OSError:
+                return cls(domain, problem)
+            found = _LOADED[key] = cls(domain, problem, cached(*texts, build))
             while len(_LOADED) > 16:
                 _LOADED.pop(next(iter(_LOADED)))
         return found
@@ -165,11 +210,7 @@ class PddlModel:
 
     # -- names ------------------------------------------------------------------
     def objects_of(self, type_name: str) -> tuple[str, ...]:
-        found = self._by_type.get(type_name)
-        if found is None:
-            up_type = self.problem.user_type(type_name)
-            found = self._by_type[type_name] = tuple(o.name for o in self.problem.objects(up_type))
-        return found
+        return self.data.objects_by_type.get(type_name, ())
 
     def check_atom(self, atom: str, variables_ok: bool = False) -> str | None:
         """``None`` if ``atom`` is a well-typed atom of this domain, else the problem."""
@@ -192,17 +233,18 @@ class PddlModel:
                 return f"{what} {subject} (the {type_name} objects: {known})"
         return None
 
-    def _atom_of(self, fluent_exp, binding: dict) -> str:
-        args = tuple(self._object_of(a, binding) for a in fluent_exp.args)
-        return ground_text(fluent_exp.fluent().name, args)
+    def _atom_of(self, atom: Expr, binding: dict) -> str:
+        _, predicate, args = atom
+        return ground_text(predicate, tuple(self._object_of(a, binding) for a in args))
 
     @staticmethod
-    def _object_of(node, binding: dict) -> str:
-        if node.is_parameter_exp():
-            return binding[node.parameter().name]
-        if node.is_object_exp():
-            return node.object().name
-        raise ValueError(f"unsupported argument {node}")
+    def _object_of(arg: tuple, binding: dict) -> str:
+        kind, name = arg
+        if kind == "param":
+            return binding[name]
+        if kind == "obj":
+            return name
+        raise ValueError(f"unsupported argument {name}")
 
     # -- grounding --------------------------------------------------------------
     def ground(self, action_name: str) -> tuple[GroundAction, ...]:
@@ -212,7 +254,7 @@ class PddlModel:
         if found is not None:
             return found
         params = list(self.actions[action_name].parameters)
-        domains = [self.objects_of(_type_name(p.type)) for p in params]
+        domains = [self.objects_of(p.type_name) for p in params]
         found = self._grounded[action_name] = tuple(self._build(action_name, tuple(values))
                                                     for values in itertools.product(*domains))
         return found
@@ -226,7 +268,7 @@ class PddlModel:
         if len(args) != len(params):
             raise ValueError(f"{action_name} takes {len(params)} argument(s), got {len(args)}")
         for arg, p in zip(args, params):
-            type_name = _type_name(p.type)
+            type_name = p.type_name
             if arg not in self.objects:
                 raise ValueError(f"unknown object {arg!r}")
             if arg not in self.objects_of(type_name):
@@ -237,47 +279,86 @@ class PddlModel:
         action = self.actions[action_name]
         binding = {p.name: v for p, v in zip(action.parameters, values)}
         try:
-            pre = self._compile_all(action.preconditions, binding)
+            clauses = self.precondition_dnf(action_name, values, DNF_TEST_CLAUSES)
+        except (ValueError, KeyError):
+            clauses = None
+        try:
+            if clauses is not None:
+                pre = _dnf_test(clauses)
+            else:
+                pre = self._compile_all(action.preconditions, binding)
             add, delete = [], []
             for effect in action.effects:
-                if not effect.value.is_bool_constant():
-                    raise ValueError(f"unsupported effect {effect}")
-                test = self._compile(effect.condition, binding) if effect.is_conditional() else _always
-                target = add if effect.value.is_true() else delete
+                if effect.value is None:
+                    raise ValueError(f"unsupported effect {effect.text}")
+                test = self._compile(effect.condition, binding) if effect.condition is not None else _always
+                target = add if effect.value else delete
                 target.append((test, self._atom_of(effect.fluent, binding)))
         except (ValueError, KeyError) as error:
             raise UnsupportedInput(self.domain_file, f"action {action_name}", f"unsupported PDDL: {error}") from None
-        conditional = any(e.is_conditional() for e in action.effects)
-        return GroundAction(action_name, values, pre, tuple(add), tuple(delete), conditional)
+        conditional = any(e.condition is not None for e in action.effects)
+        read = [*action.preconditions, *(e.condition for e in action.effects if e.condition is not None)]
+        try:
+            mentions = frozenset(a for node in read for a in self._mentioned(node, binding))
+        except (ValueError, KeyError):
+            mentions = None
+        return GroundAction(action_name, values, pre, tuple(add), tuple(delete), conditional, mentions)
 
-    def precondition_dnf(self, action_name: str, args: tuple[str, ...]) -> list[tuple[frozenset[str], frozenset[str]]]:
-        """The ground precondition as a disjunction of (positive, negative) atom sets."""
+    def _mentioned(self, node: Expr, binding: dict) -> Iterator[str]:
+        """The ground atoms an expression reads."""
+        tag = node[0]
+        if tag == "atom":
+            yield self._atom_of(node, binding)
+        elif tag == "unsupported":
+            raise ValueError(f"unsupported expression {node[1]}")
+        elif tag in ("and", "or"):
+            for arg in node[1]:
+                yield from self._mentioned(arg, binding)
+        elif tag in ("not", "implies"):
+            for arg in node[1:]:
+                yield from self._mentioned(arg, binding)
+
+    def precondition_dnf(self, action_name: str, args: tuple[str, ...], limit: int | None = None
+                         ) -> list[tuple[frozenset[str], frozenset[str]]]:
+        """The ground precondition as a disjunction of (positive, negative) atom sets;
+        ``ValueError`` when some step has more than ``limit`` clauses."""
         action = self.actions[action_name]
         binding = {p.name: v for p, v in zip(action.parameters, args)}
         clauses = [(frozenset(), frozenset())]
         for node in action.preconditions:
-            clauses = [(p1 | p2, n1 | n2) for p1, n1 in clauses for p2, n2 in self._dnf(node, binding, False)]
+            clauses = self._conjoin(clauses, self._dnf(node, binding, False, limit), limit)
         return [(p, n) for p, n in clauses if not (p & n)]
 
-    def _dnf(self, node, binding: dict, negated: bool) -> list[tuple[frozenset[str], frozenset[str]]]:
-        if node.is_fluent_exp():
+    @staticmethod
+    def _conjoin(left: list, right: list, limit: int | None) -> list:
+        if limit is not None and len(left) * len(right) > limit:
+            raise ValueError(f"the precondition has more than {limit} clauses in disjunctive normal form")
+        return [(p1 | p2, n1 | n2) for p1, n1 in left for p2, n2 in right]
+
+    def _dnf(self, node: Expr, binding: dict, negated: bool, limit: int | None = None
+             ) -> list[tuple[frozenset[str], frozenset[str]]]:
+        tag = node[0]
+        if tag == "atom":
             atom = frozenset((self._atom_of(node, binding),))
             return [(frozenset(), atom)] if negated else [(atom, frozenset())]
-        if node.is_bool_constant():
-            return [] if node.is_true() == negated else [(frozenset(), frozenset())]
-        if node.is_not():
-            return self._dnf(node.arg(0), binding, not negated)
-        if node.is_and() != negated and (node.is_and() or node.is_or()):  # a conjunction
+        if tag == "const":
+            return [] if node[1] == negated else [(frozenset(), frozenset())]
+        if tag == "not":
+            return self._dnf(node[1], binding, not negated, limit)
+        if tag in ("and", "or") and (tag == "and") != negated:  # a conjunction
             clauses = [(frozenset(), frozenset())]
-            for arg in node.args:
-                clauses = [(p1 | p2, n1 | n2) for p1, n1 in clauses for p2, n2 in self._dnf(arg, binding, negated)]
+            for arg in node[1]:
+                clauses = self._conjoin(clauses, self._dnf(arg, binding, negated, limit), limit)
             return clauses
-        if node.is_and() or node.is_or():  # a disjunction
-            return [c for arg in node.args for c in self._dnf(arg, binding, negated)]
-        if node.is_equals():
-            left, right = (self._object_of(a, binding) for a in node.args)
+        if tag in ("and", "or"):  # a disjunction
+            found = [c for arg in node[1] for c in self._dnf(arg, binding, negated, limit)]
+            if limit is not None and len(found) > limit:
+                raise ValueError(f"the precondition has more than {limit} clauses in disjunctive normal form")
+            return found
+        if tag == "eq":
+            left, right = (self._object_of(a, binding) for a in node[1:])
             return [(frozenset(), frozenset())] if (left == right) != negated else []
-        raise ValueError(f"unsupported expression {node}")
+        raise ValueError(f"unsupported expression {_text(node)}")
 
     def _compile_all(self, nodes, binding: dict) -> StateTest:
         tests = [self._compile(n, binding) for n in nodes]
@@ -285,24 +366,25 @@ class PddlModel:
             return _always
         return lambda atoms: all(t(atoms) for t in tests)
 
-    def _compile(self, node, binding: dict) -> StateTest:
-        if node.is_fluent_exp():
+    def _compile(self, node: Expr, binding: dict) -> StateTest:
+        tag = node[0]
+        if tag == "atom":
             atom = self._atom_of(node, binding)
             return lambda atoms: atom in atoms
-        if node.is_bool_constant():
-            value = node.is_true()
+        if tag == "const":
+            value = node[1]
             return lambda atoms: value
-        if node.is_not():
-            inner = self._compile(node.arg(0), binding)
+        if tag == "not":
+            inner = self._compile(node[1], binding)
             return lambda atoms: not inner(atoms)
-        if node.is_and() or node.is_or():
-            parts = [self._compile(a, binding) for a in node.args]
-            combine = all if node.is_and() else any
+        if tag in ("and", "or"):
+            parts = [self._compile(a, binding) for a in node[1]]
+            combine = all if tag == "and" else any
             return lambda atoms: combine(p(atoms) for p in parts)
-        if node.is_implies():
-            left, right = (self._compile(a, binding) for a in node.args)
+        if tag == "implies":
+            left, right = (self._compile(a, binding) for a in node[1:])
             return lambda atoms: (not left(atoms)) or right(atoms)
-        if node.is_equals():
-            left, right = (self._object_of(a, binding) for a in node.args)
+        if tag == "eq":
+            left, right = (self._object_of(a, binding) for a in node[1:])
             return lambda atoms: left == right
-        raise ValueError(f"unsupported expression {node}")
+        raise ValueError(f"unsupported expression {_text(node)}")

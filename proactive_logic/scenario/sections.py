@@ -31,7 +31,7 @@ class _Atoms:
         text = str(pattern)
         if self.clock is not None and pattern.predicate == self.clock.atom:
             if len(pattern.args) != 1 or not pattern.args[0].lstrip("-").isdigit():
-                raise self.r.fail(place, f"the self.clock atom is {self.clock.atom}(t) with a whole number t, got {text}")
+                raise self.r.fail(place, f"the clock atom is {self.clock.atom}(t) with a whole number t, got {text}")
             return
         problem = self.pddl.check_atom(text, variables_ok=variables_ok)
         if problem:

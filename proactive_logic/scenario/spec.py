@@ -43,6 +43,9 @@ class Clock:
         return ground_text(self.atom, (str(t),))
 
     def time_of(self, atoms: Atoms) -> int:
+        for t in range(self.start, self.end + 1):     # the usual case: a time of the clock
+            if self.atom_at(t) in atoms:
+                return t
         for atom in atoms:
             predicate, args = split_atom(atom)
             if predicate == self.atom:

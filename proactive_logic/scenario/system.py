@@ -29,6 +29,7 @@ from ..errors import ModelError
 from ..model.slice import explicit_slice
 from ..model.system import ActionName, Atoms, ExplicitSystem
 from .pddl import GroundAction
+from ..model.atoms import Condition
 from .spec import Scenario
 
 
@@ -47,8 +48,43 @@ class GroundScheme:
         return frozenset((atoms - delete) | add for add, delete in self.outcomes)
 
 
+class Projection:
+    """The part of a state that a set of conditions reads: the ground atoms
+    they name and every atom of the predicates they match with variables.
+    Whatever depends on those conditions alone is a function of the
+    projection, so it is computed once per distinct projection."""
+
+    def __init__(self, conditions: list[Condition], atoms: frozenset[str] = frozenset(),
+                 predicates: frozenset[str] = frozenset()) -> None:
+        ground, predicates = set(atoms), set(predicates)
+        for condition in conditions:
+            for lit in condition.literals:
+                if lit.pattern.variables:
+                    predicates.add(lit.pattern.predicate)
+                else:
+                    ground.add(str(lit.pattern))
+        self.atoms, self.predicates = frozenset(ground), frozenset(predicates)
+
+    def keeps(self, atom: str) -> bool:
+        return atom in self.atoms or atom.partition("(")[0] in self.predicates
+
+    def __call__(self, state: Atoms) -> frozenset[str]:
+        if not self.predicates:
+            return state & self.atoms
+        atoms, predicates = self.atoms, self.predicates
+        return frozenset(a for a in state if a in atoms or a.partition("(")[0] in predicates)
+
+
 class ScenarioSystem:
-    """The lazily evaluated system of a :class:`Scenario` (see the module text)."""
+    """The lazily evaluated system of a :class:`Scenario` (see the module text).
+
+    Des and the free-run's choices are computed once per distinct
+    *projection* of a state (:class:`Projection`) rather than once per state:
+    Des on the part its rules read (not when named states have table
+    values), the choices on the part the rules' conditions read and the time
+    (the chosen effects are then applied to the state itself).
+    :attr:`eqm_view` is the projection an engine may evaluate EqM on.
+    """
 
     def __init__(self, scenario: Scenario) -> None:
         self.scenario = scenario
@@ -67,6 +103,21 @@ class ScenarioSystem:
                 schemes[name] = GroundScheme(name, spec.name, ground, outcomes)
         self._schemes = dict(sorted(schemes.items()))
         self._actions = tuple(self._schemes)
+        # a rule without variables has the same ground branches wherever it fires
+        self._ground_branches = {
+            i: [effect.ground({}) for effect in rule.branches]
+            for i, rule in enumerate(scenario.free_run) if not rule.condition.variables}
+        d = scenario.desirability
+        self._des_view = None if d.table else Projection([r.condition for r in d.rules])
+        self._des_by_view: dict[frozenset[str], Fraction] = {}
+        self._rule_view = Projection([r.condition for r in scenario.free_run])
+        self._choices: dict[tuple, list[tuple[frozenset[str], frozenset[str]]] | None] = {}
+        read = [g.pddl.mentions for g in self._schemes.values()]
+        self._eqm_view = None
+        if self._des_view is not None and all(m is not None for m in read):
+            clock = frozenset((scenario.clock.atom,)) if scenario.clock is not None else frozenset()
+            self._eqm_view = Projection([r.condition for r in d.rules] + [r.condition for r in scenario.free_run],
+                                        frozenset().union(*read), clock)
 
     # DynamicSystem ------------------------------------------------------------
     @property
@@ -89,9 +140,31 @@ class ScenarioSystem:
             time = clock.time_of(state)
             if time >= clock.end:
                 return frozenset()
+        key = (time, self._rule_view(state))
+        choices = self._choices.get(key, ())
+        if choices == ():
+            choices = self._choices[key] = self._free_run_choices(state, time)
+        if choices is None:
+            return frozenset()
+        if clock is None:
+            return frozenset((state - deletes) | adds for adds, deletes in choices)
+        # the clock atom is neither added nor deleted by a rule (the scenario reader checks it)
+        base, tick = state - {clock.atom_at(time)}, frozenset((clock.atom_at(time + 1),))
+        return frozenset((base - deletes) | adds | tick for adds, deletes in choices)
+
+    def _free_run_choices(self, state: Atoms, time: int | None) -> list[tuple[frozenset[str], frozenset[str]]] | None:
+        """Each way to pick one branch of every firing rule, as (adds, deletes);
+        ``None`` when nothing fires and there is no clock (a dead end).  A
+        function of the time and of what the rules' conditions read."""
         firings: list[list[tuple[frozenset[str], frozenset[str]]]] = []
-        for rule in self.scenario.free_run:
+        ground_branches = self._ground_branches
+        for i, rule in enumerate(self.scenario.free_run):
             if rule.at is not None and time not in rule.at:
+                continue
+            fixed = ground_branches.get(i)
+            if fixed is not None:
+                if rule.condition.holds(state):
+                    firings.append(fixed)
                 continue
             seen = set()
             for binding in rule.condition.bindings(state):
@@ -100,26 +173,39 @@ class ScenarioSystem:
                     continue
                 seen.add(key)
                 firings.append([effect.ground(binding) for effect in rule.branches])
-        if clock is None and not firings:
-            return frozenset()
-        successors = set()
-        for choice in itertools.product(*firings):
-            adds = frozenset().union(*(a for a, _ in choice))
-            deletes = frozenset().union(*(d for _, d in choice))
-            nxt = (state - deletes) | adds
-            if clock is not None:
-                nxt = (nxt - {clock.atom_at(time)}) | {clock.atom_at(time + 1)}
-            successors.add(frozenset(nxt))
-        return frozenset(successors)
+        if self.scenario.clock is None and not firings:
+            return None
+        return [(frozenset().union(*(a for a, _ in choice)), frozenset().union(*(d for _, d in choice)))
+                for choice in itertools.product(*firings)]
 
     def results(self, action: ActionName, state: Atoms) -> frozenset[Atoms] | None:
         return self._schemes[action].results(state)
 
     def des(self, state: Atoms) -> Fraction:
+        if self._des_view is not None:
+            view = self._des_view(state)
+            found = self._des_by_view.get(view)
+            if found is None:
+                found = self._des_by_view[view] = self._desirability(state)
+            return found
         found = self._des.get(state)
         if found is None:
             found = self._des[state] = self._desirability(state)
         return found
+
+    @property
+    def eqm_view(self) -> Projection | None:
+        """The part of a state that EqM at the state depends on: the atoms the
+        Des rules, the free-run rules' conditions, the clock and the schemes'
+        preconditions and effect conditions read.  Nothing reads the other
+        atoms, and rules and schemes only add and delete atoms, so the view of
+        a successor (of a result) is the view of the corresponding successor
+        (result) of the view: the views form a quotient of the system with the
+        same Des, and every ``F^k``, ``Bnf`` and ``Opp_i`` at a state equals its
+        value at the state's view.  ``None`` when that is not known (Des by
+        table, which names whole states, or a precondition the reader cannot
+        list)."""
+        return self._eqm_view
 
     def des_denominator(self) -> int:
         """Every Des value is a rule, table or default value (``first``, ``min``) or

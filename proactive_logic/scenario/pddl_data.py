@@ -1,0 +1,218 @@
+"""What a scenario takes from a PDDL domain and problem, as plain data, and
+its cache on disk.
+
+unified-planning's reader (and the import of unified-planning itself) is
+most of a command's start-up: about two seconds on hiking's 48-line domain.
+:func:`from_problem` turns the parsed problem into :class:`PddlData` --
+predicates, typed objects, the initial atoms, action costs, and each
+action's parameters, preconditions and effects as small expression tuples
+(:data:`Expr`) -- and :func:`cached` keeps it in the user's cache directory
+as JSON, keyed by the SHA-256 of both files' bytes and of this format's
+version.  A later command on the same files reads the JSON and never
+imports unified-planning.  An entry that cannot be read or does not have
+the expected shape is ignored and written again; entries are written to a
+private temporary file and renamed, so concurrent commands never see half
+an entry.  ``PROACTIVE_CACHE_DIR`` chooses the directory; ``off`` turns the
+cache off.
+
+Expressions::
+
+    ("atom", predicate, (arg, ...))   arg: ("param", name) | ("obj", name) | ("unsupported", text)
+    ("const", bool)   ("not", e)   ("and", (e, ...))   ("or", (e, ...))
+    ("implies", a, b)   ("eq", arg, arg)   ("unsupported", text)
+
+``text`` is unified-planning's own rendering, used in error messages.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+Expr = tuple
+FORMAT_VERSION = "proactive-logic/pddl-data@1"
+
+
+@dataclass(frozen=True)
+class Parameter:
+    name: str
+    type_name: str
+
+
+@dataclass(frozen=True)
+class EffectData:
+    fluent: Expr                  # an "atom" expression
+    value: bool | None            # None: not a Boolean constant (unsupported)
+    condition: Expr | None        # None: unconditional
+    text: str
+
+
+@dataclass(frozen=True)
+class ActionData:
+    name: str
+    parameters: tuple[Parameter, ...]
+    preconditions: tuple[Expr, ...]
+    effects: tuple[EffectData, ...]
+
+
+@dataclass(frozen=True)
+class PddlData:
+    predicates: dict[str, tuple[str, ...]]
+    objects: dict[str, str]
+    objects_by_type: dict[str, tuple[str, ...]]
+    initial_atoms: frozenset[str]
+    actions: dict[str, ActionData]
+    action_costs: dict[str, int] | None
+
+
+# -- from unified-planning --------------------------------------------------------------------------
+def from_problem(problem, type_name: Callable, costs: dict[str, int] | None) -> PddlData:
+    """The data of a parsed unified-planning problem (checked by the caller)."""
+    predicates = {f.name: tuple(type_name(p.type) for p in f.signature) for f in problem.fluents}
+    objects = {o.name: type_name(o.type) for o in problem.all_objects}
+    by_type = {type_name(t): tuple(o.name for o in problem.objects(t)) for t in problem.user_types}
+    initial = frozenset(_ground(_expr(f)) for f, v in problem.explicit_initial_values.items() if v.is_true())
+    actions = {}
+    for a in problem.actions:
+        effects = tuple(EffectData(_expr(e.fluent), e.value.is_true() if e.value.is_bool_constant() else None,
+                                   _expr(e.condition) if e.is_conditional() else None, str(e)) for e in a.effects)
+        actions[a.name] = ActionData(a.name, tuple(Parameter(p.name, type_name(p.type)) for p in a.parameters),
+                                     tuple(_expr(p) for p in a.preconditions), effects)
+    return PddlData(predicates, objects, by_type, initial, actions, costs)
+
+
+def _ground(atom: Expr) -> str:
+    _, predicate, args = atom
+    return f"{predicate}({','.join(a[1] for a in args)})" if args else predicate
+
+
+def _arg(node) -> tuple:
+    if node.is_parameter_exp():
+        return ("param", node.parameter().name)
+    if node.is_object_exp():
+        return ("obj", node.object().name)
+    return ("unsupported", str(node))
+
+
+def _expr(node) -> Expr:
+    if node.is_fluent_exp():
+        return ("atom", node.fluent().name, tuple(_arg(a) for a in node.args))
+    if node.is_bool_constant():
+        return ("const", node.is_true())
+    if node.is_not():
+        return ("not", _expr(node.arg(0)))
+    if node.is_and() or node.is_or():
+        return ("and" if node.is_and() else "or", tuple(_expr(a) for a in node.args))
+    if node.is_implies():
+        return ("implies", _expr(node.arg(0)), _expr(node.arg(1)))
+    if node.is_equals():
+        return ("eq", _arg(node.arg(0)), _arg(node.arg(1)))
+    return ("unsupported", str(node))
+
+
+def expression_text(node: Expr) -> str:
+    """An expression as PDDL-like text, for messages."""
+    tag = node[0]
+    if tag == "unsupported":
+        return node[1]
+    if tag == "atom":
+        return f"({' '.join([node[1], *(a[1] if a[0] != 'param' else '?' + a[1] for a in node[2])])})"
+    if tag == "const":
+        return "true" if node[1] else "false"
+    if tag in ("and", "or"):
+        return f"({tag} {' '.join(expression_text(a) for a in node[1])})"
+    if tag == "not":
+        return f"(not {expression_text(node[1])})"
+    if tag == "implies":
+        return f"(imply {expression_text(node[1])} {expression_text(node[2])})"
+    return f"(= {' '.join(a[1] for a in node[1:])})"
+
+
+# -- JSON ---------------------------------------------------------------------------------------------
+def to_json(data: PddlData) -> dict:
+    return {
+        "format": FORMAT_VERSION,
+        "predicates": data.predicates,
+        "objects": data.objects,
+        "objects_by_type": data.objects_by_type,
+        "initial_atoms": sorted(data.initial_atoms),
+        "actions": [{"name": a.name, "parameters": [[p.name, p.type_name] for p in a.parameters],
+                     "preconditions": list(a.preconditions),
+                     "effects": [[e.fluent, e.value, e.condition, e.text] for e in a.effects]}
+                    for a in data.actions.values()],
+        "action_costs": data.action_costs,
+    }
+
+
+def _tuples(value: Any) -> Any:
+    return tuple(_tuples(v) for v in value) if isinstance(value, list) else value
+
+
+def from_json(raw: dict) -> PddlData:
+    """The data of :func:`to_json`; ``ValueError`` (or ``KeyError``/``TypeError``) on any other shape."""
+    if raw.get("format") != FORMAT_VERSION:
+        raise ValueError("another cache format")
+    actions = {}
+    for a in raw["actions"]:
+        actions[a["name"]] = ActionData(
+            a["name"], tuple(Parameter(str(n), str(t)) for n, t in a["parameters"]),
+            tuple(_tuples(p) for p in a["preconditions"]),
+            tuple(EffectData(_tuples(f), v, _tuples(c) if c is not None else None, str(t)) for f, v, c, t in a["effects"]))
+    costs = raw["action_costs"]
+    return PddlData({k: tuple(v) for k, v in raw["predicates"].items()}, dict(raw["objects"]),
+                    {k: tuple(v) for k, v in raw["objects_by_type"].items()}, frozenset(raw["initial_atoms"]),
+                    actions, {k: int(v) for k, v in costs.items()} if costs is not None else None)
+
+
+# -- the cache ----------------------------------------------------------------------------------------
+def cache_directory() -> Path | None:
+    """Where entries go: ``PROACTIVE_CACHE_DIR``, else ``$XDG_CACHE_HOME/proactive-logic``,
+    else ``~/.cache/proactive-logic``; ``None`` when ``PROACTIVE_CACHE_DIR=off``."""
+    chosen = os.environ.get("PROACTIVE_CACHE_DIR")
+    if chosen == "off":
+        return None
+    if chosen:
+        return Path(chosen)
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "proactive-logic"
+
+
+def cache_key(domain: bytes, problem: bytes) -> str:
+    digest = hashlib.sha256()
+    for part in (FORMAT_VERSION.encode(), domain, problem):
+        digest.update(len(part).to_bytes(8, "little"))
+        digest.update(part)
+    return digest.hexdigest()
+
+
+def cached(domain: bytes, problem: bytes, build: Callable[[], PddlData]) -> PddlData:
+    """The data of these two files: from the cache when a readable entry is
+    there, else ``build()`` (whose errors propagate; nothing is cached then),
+    written to the cache when it can be."""
+    directory = cache_directory()
+    if directory is None:
+        return build()
+    entry = directory / f"pddl-{cache_key(domain, problem)}.json"
+    try:
+        return from_json(json.loads(entry.read_text(encoding="utf-8")))
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        pass                      # missing, unreadable or corrupt: build it again
+    data = build()
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=".pddl-", suffix=".tmp", dir=directory)
+        try:
+            with os.fdopen(fd, "w", encoding="utf-8") as out:
+                json.dump(to_json(data), out)
+            os.replace(tmp, entry)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+    except OSError:
+        pass                      # a read-only or full cache directory only costs time
+    return data
