@@ -79,6 +79,9 @@ MUTATIONS = [
     ('"format": "proactive-logic/explicit-system@1", ', '"format": "proactive-logic/explicit-system@1", "format": 1, '),
     ('"states": {', '"states": {"s0": {"des": "1"}, '), ('"s0": ["s:1", "s2"]', '"s0": "s2"'),
     ('"lookahead": 2', '"lookahead": NaN'), ('"s2": []', '"s2": [null]'), ('"actions": {', '"actions": ['),
+    ('"lookahead": 2', '"lookahead": 22, "lookahead": 2'), ('"lookahead": 2', '"lookahead": 2, "lookahead": 22'),
+    ('"go": {"s0": ["s2"]', '"go": 55, "go": {"s0": ["s2"]'), ('"lookahead": 2', '"lookahead": ' + "[" * 5000 + "]" * 5000),
+    ('"des": "1/3"', '"des": ' + "[" * 200000 + "]" * 200000),
 ]
 
 
@@ -164,6 +167,17 @@ def test_the_closed_loop_decides_with_the_vector_engine_and_replays_with_the_ref
     assert isinstance(loop.engine, VectorEngine) and isinstance(loop.fresh().engine, ReferenceEngine)
 
 
+def test_the_array_path_is_exact_beyond_int64_denominators():
+    from proactive_logic.engines.arrays import ArrayEngine
+    from test_engines import system
+
+    big = system({"s0": "1/4294967311", "s1": "1/4294967357"}, {"s0": ["s1"]}, {"go": {"s0": ["s1"]}}, horizon=2)
+    assert big.des_denominator() >= 2**62
+    for s in ("s0", "s1"):
+        assert ArrayEngine(big).evaluate(s, 2) == ReferenceEngine(big).evaluate(s, 2)
+        assert list(ArrayEngine(big).pool(s, 2)) == list(ReferenceEngine(big).pool(s, 2))
+
+
 def test_a_named_state_table_turns_views_off(tmp_path):
     from test_scenario import toy
 
@@ -211,14 +225,27 @@ def test_the_pddl_cache_serves_a_second_load_and_follows_every_change(tmp_path, 
     assert "o4" in third.scenario.pddl.objects and len(list((tmp_path / "cache").glob("pddl-*.json"))) == 2
 
 
+def _broken_precondition(text: bytes) -> bytes:
+    entry = json.loads(text)
+    entry["actions"][0]["preconditions"] = [["atom", "outside"]]       # an atom without its arguments
+    return json.dumps(entry).encode()
+
+
+def _string_cost(text: bytes) -> bytes:
+    entry = json.loads(text)
+    entry["action_costs"] = {"gather": "1"}
+    return json.dumps(entry).encode()
+
+
 @pytest.mark.parametrize("corruption", [b"", b"{", b"[]", b'{"format": "proactive-logic/pddl-data@1"}', b"\xff\xfe",
-                                        b'{"format": "proactive-logic/pddl-data@1", "actions": 3}'])
+                                        b'{"format": "proactive-logic/pddl-data@1", "actions": 3}',
+                                        _broken_precondition, _string_cost])
 def test_a_corrupt_cache_entry_is_ignored_and_rebuilt(tmp_path, monkeypatch, corruption):
     monkeypatch.setenv("PROACTIVE_CACHE_DIR", str(tmp_path / "cache"))
     directory = generate(tmp_path / "g", 3)
     expected = cold_load(directory).scenario.pddl.data
     (entry,) = (tmp_path / "cache").glob("pddl-*.json")
-    entry.write_bytes(corruption)
+    entry.write_bytes(corruption(entry.read_bytes()) if callable(corruption) else corruption)
     assert cold_load(directory).scenario.pddl.data == expected
     assert json.loads(entry.read_text())["format"] == "proactive-logic/pddl-data@1"
 
@@ -294,3 +321,12 @@ def test_the_factored_encoding_on_views_equals_the_reference(tmp_path, objects):
     for state in [s, *loaded.system.successors(s)][:4]:
         assert sorted(factored.pool(state, 2), key=lambda o: (o.k, o.kind, o.action)) == \
             sorted(reference.pool(state, 2), key=lambda o: (o.k, o.kind, o.action))
+
+
+def test_a_file_changed_while_it_was_read_is_not_cached(tmp_path, monkeypatch):
+    from proactive_logic.scenario import pddl_data
+
+    monkeypatch.setenv("PROACTIVE_CACHE_DIR", str(tmp_path / "cache"))
+    built = object()
+    assert pddl_data.cached(b"domain", b"problem", lambda: built, lambda: (b"domain, edited", b"problem")) is built
+    assert not (tmp_path / "cache").exists() or not list((tmp_path / "cache").iterdir())

@@ -61,7 +61,7 @@ class ArrayEngine(VectorEngine):
         n = len(names)
         self._exact = self.denominator < _INT64_SAFE
         if not self._exact:
-            return
+            return          # degrees beyond int64: the vector engine's exact Python integers (_arrays)
         d = self.denominator
         values = getattr(states, "_des_values", None)
         if values is not None:
@@ -99,7 +99,7 @@ class ArrayEngine(VectorEngine):
             out.append(self._step(out[-1]) if out[-1].size else out[-1])
         return out
 
-    def _bnf0(self, columns: np.ndarray) -> np.ndarray:
+    def _bnf0_columns(self, columns: np.ndarray) -> np.ndarray:
         """``Bnf(a, x, 0)`` for every action (rows) and state ``x`` of ``columns``."""
         table = np.full((len(self.actions), columns.size), self._inapplicable, dtype=np.int64)
         for a, (offsets, targets, listed) in enumerate(self._acts):
@@ -129,7 +129,7 @@ class ArrayEngine(VectorEngine):
         undes_now = d - int(self._des_int[s])
         futures = self._futures(s, lookahead)
         union = np.unique(np.concatenate(futures))
-        table = self._bnf0(union)
+        table = self._bnf0_columns(union)
         indices = list(pool_indices(lookahead))
         degrees = np.zeros((len(indices), n), dtype=np.int64)
         benefits = np.zeros_like(degrees)

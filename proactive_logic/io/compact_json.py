@@ -87,12 +87,12 @@ def parse_compact(buf: bytes, file: str) -> ExplicitSystem | None:
     gc.disable()
     try:
         return _parse(buf, file)
-    except UnicodeDecodeError:
-        return None         # the reader of small files names the byte
     except InputError:
         if len(buf) <= RECHECK_BYTES:
             return None     # of several problems, name the one the reader of small files names first
         raise
+    except (UnicodeDecodeError, RecursionError, ValueError, IndexError):
+        return None         # not UTF-8, nested too deeply, ...: the reader of small files names it
     finally:
         if enabled:
             gc.enable()
@@ -306,10 +306,12 @@ def _refuse_duplicates(buf: bytes, members: dict[str, msgspec.Raw], file: str) -
         key = json.loads(bytes(view[i:end + 1]))
         i = _skip(buf, buf.index(b":", end + 1) + 1)
         value = bytes(members[key]) if key in members else b""
-        if key in seen or bytes(view[i:i + len(value)]) != value:
+        after = _skip(buf, i + len(value))
+        # not the value kept (even one it begins, as 22 begins with 2): an earlier duplicate
+        if key in seen or bytes(view[i:i + len(value)]) != value or buf[after:after + 1] not in (b",", b"}"):
             raise InputError(file, None, f"duplicate key {key!r}")
         seen.add(key)
-        i = _skip(buf, i + len(value))
+        i = after
         if buf[i:i + 1] == b",":
             i = _skip(buf, i + 1)
 

@@ -172,11 +172,14 @@ class PddlModel:
             def build() -> PddlData:
                 return cls(domain, problem).data
 
+            def texts() -> tuple[bytes, bytes]:
+                return Path(domain).read_bytes(), Path(problem).read_bytes()
+
             try:
-                texts = Path(domain).read_bytes(), Path(problem).read_bytes()
+                first = texts()
             except OSError:
                 return cls(domain, problem)
-            found = _LOADED[key] = cls(domain, problem, cached(*texts, build))
+            found = _LOADED[key] = cls(domain, problem, cached(*first, build, texts))
             while len(_LOADED) > 16:
                 _LOADED.pop(next(iter(_LOADED)))
         return found

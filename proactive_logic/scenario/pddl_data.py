@@ -27,6 +27,7 @@ Expressions::
 from __future__ import annotations
 
 import hashlib
+import importlib.metadata
 import json
 import os
 import tempfile
@@ -153,20 +154,74 @@ def _tuples(value: Any) -> Any:
     return tuple(_tuples(v) for v in value) if isinstance(value, list) else value
 
 
+def _checked_arg(arg: Any) -> tuple:
+    if not (isinstance(arg, tuple) and len(arg) == 2 and arg[0] in ("param", "obj", "unsupported")
+            and isinstance(arg[1], str)):
+        raise ValueError(f"not an argument: {arg!r}")
+    return arg
+
+
+def _checked(expr: Any) -> Expr:
+    """``expr`` if it has the shape of an :data:`Expr` throughout, else ``ValueError``."""
+    if not isinstance(expr, tuple) or not expr:
+        raise ValueError(f"not an expression: {expr!r}")
+    tag, rest = expr[0], expr[1:]
+    if tag == "atom" and len(rest) == 2 and isinstance(rest[0], str) and isinstance(rest[1], tuple):
+        for arg in rest[1]:
+            _checked_arg(arg)
+    elif tag == "const" and len(rest) == 1 and isinstance(rest[0], bool):
+        pass
+    elif tag == "not" and len(rest) == 1:
+        _checked(rest[0])
+    elif tag in ("and", "or") and len(rest) == 1 and isinstance(rest[0], tuple):
+        for e in rest[0]:
+            _checked(e)
+    elif tag == "implies" and len(rest) == 2:
+        _checked(rest[0])
+        _checked(rest[1])
+    elif tag == "eq" and len(rest) == 2:
+        _checked_arg(rest[0])
+        _checked_arg(rest[1])
+    elif not (tag == "unsupported" and len(rest) == 1 and isinstance(rest[0], str)):
+        raise ValueError(f"not an expression: {expr!r}")
+    return expr
+
+
+def _strings(values: Any) -> tuple[str, ...]:
+    if not isinstance(values, list) or not all(isinstance(v, str) for v in values):
+        raise ValueError(f"not a list of names: {values!r}")
+    return tuple(values)
+
+
 def from_json(raw: dict) -> PddlData:
     """The data of :func:`to_json`; ``ValueError`` (or ``KeyError``/``TypeError``) on any other shape."""
     if raw.get("format") != FORMAT_VERSION:
         raise ValueError("another cache format")
     actions = {}
     for a in raw["actions"]:
-        actions[a["name"]] = ActionData(
-            a["name"], tuple(Parameter(str(n), str(t)) for n, t in a["parameters"]),
-            tuple(_tuples(p) for p in a["preconditions"]),
-            tuple(EffectData(_tuples(f), v, _tuples(c) if c is not None else None, str(t)) for f, v, c, t in a["effects"]))
+        pairs = [_strings(pair) for pair in a["parameters"]]
+        if any(len(pair) != 2 for pair in pairs):
+            raise ValueError("not a parameter")
+        parameters = tuple(Parameter(n, t) for n, t in pairs)
+        effects = []
+        for fluent, value, condition, text in a["effects"]:
+            fluent = _checked(_tuples(fluent))
+            if fluent[0] != "atom" or value not in (True, False, None) or not isinstance(text, str):
+                raise ValueError("not an effect")
+            effects.append(EffectData(fluent, value, _checked(_tuples(condition)) if condition is not None else None, text))
+        if not isinstance(a["name"], str):
+            raise ValueError("not an action name")
+        actions[a["name"]] = ActionData(a["name"], parameters, tuple(_checked(_tuples(p)) for p in a["preconditions"]),
+                                        tuple(effects))
     costs = raw["action_costs"]
-    return PddlData({k: tuple(v) for k, v in raw["predicates"].items()}, dict(raw["objects"]),
-                    {k: tuple(v) for k, v in raw["objects_by_type"].items()}, frozenset(raw["initial_atoms"]),
-                    actions, {k: int(v) for k, v in costs.items()} if costs is not None else None)
+    if costs is not None and not all(isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in costs.values()):
+        raise ValueError("not action costs")
+    objects = raw["objects"]
+    if not all(isinstance(v, str) for v in objects.values()):
+        raise ValueError("not typed objects")
+    return PddlData({k: _strings(v) for k, v in raw["predicates"].items()}, dict(objects),
+                    {k: _strings(v) for k, v in raw["objects_by_type"].items()},
+                    frozenset(_strings(raw["initial_atoms"])), actions, dict(costs) if costs is not None else None)
 
 
 # -- the cache ----------------------------------------------------------------------------------------
@@ -183,17 +238,32 @@ def cache_directory() -> Path | None:
 
 
 def cache_key(domain: bytes, problem: bytes) -> str:
+    """SHA-256 of both files, the entry format, this module's source (what
+    turns a parsed problem into data) and unified-planning's version (what
+    parses it)."""
     digest = hashlib.sha256()
-    for part in (FORMAT_VERSION.encode(), domain, problem):
+    for part in (FORMAT_VERSION.encode(), _SOURCE, _reader_version().encode(), domain, problem):
         digest.update(len(part).to_bytes(8, "little"))
         digest.update(part)
     return digest.hexdigest()
 
 
-def cached(domain: bytes, problem: bytes, build: Callable[[], PddlData]) -> PddlData:
+_SOURCE = Path(__file__).read_bytes()
+
+
+def _reader_version() -> str:
+    try:
+        return importlib.metadata.version("unified-planning")
+    except importlib.metadata.PackageNotFoundError:
+        return "unknown"
+
+
+def cached(domain: bytes, problem: bytes, build: Callable[[], PddlData],
+           current: Callable[[], tuple[bytes, bytes]] | None = None) -> PddlData:
     """The data of these two files: from the cache when a readable entry is
     there, else ``build()`` (whose errors propagate; nothing is cached then),
-    written to the cache when it can be."""
+    written to the cache when it can be and the files still have the bytes
+    the entry is keyed by (``current()`` reads them again)."""
     directory = cache_directory()
     if directory is None:
         return build()
@@ -203,6 +273,8 @@ def cached(domain: bytes, problem: bytes, build: Callable[[], PddlData]) -> Pddl
     except (OSError, ValueError, KeyError, TypeError, AttributeError):
         pass                      # missing, unreadable or corrupt: build it again
     data = build()
+    if current is not None and current() != (domain, problem):
+        return data               # a file changed while it was read: nothing to key the entry by
     try:
         directory.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=".pddl-", suffix=".tmp", dir=directory)
