@@ -9,8 +9,8 @@
    ``--engine reference`` on the same scenarios (N = 10, 20);
 3. start-up: each command on ``examples/hiking`` beside the same command on
    its exported JSON, and ``proactive run`` (all modes) beside the baseline
-   revision; the PDDL cache warm (a first run fills it, not timed) and cold
-   (``PROACTIVE_CACHE_DIR=off``).
+   revision; the scenario with the PDDL cache warm (a first run fills it,
+   not timed) and off (``PROACTIVE_CACHE_DIR=off``).
 
 Every figure is the median of ``--runs`` fresh processes with the range;
 ratios are of medians.  A run past ``--cap`` seconds is killed and reported.
@@ -141,9 +141,10 @@ def section_startup(args, tmp, base):
         scenario = [str(HIKING) if a == "{}" else a for a in template]
         explicit = [str(exported) if a == "{}" else a for a in template]
         a, _ = measure(scenario, args.runs, args.cap, cache)
+        c, _ = measure(scenario, args.runs, args.cap, {"PROACTIVE_CACHE_DIR": "off"})
         b, _ = measure(explicit, args.runs, args.cap, cache)
-        print(f"  {label:<32} scenario {cell(a, args.cap)}   JSON {cell(b, args.cap)}   scenario/JSON {ratio(a, b)}",
-              flush=True)
+        print(f"  {label:<32} scenario {cell(a, args.cap)}   cache off {cell(c, args.cap)}   JSON {cell(b, args.cap)}   "
+              f"scenario/JSON {ratio(a, b)}, cache off {ratio(c, b)}", flush=True)
     warm, _ = measure(["run"], args.runs, args.cap, cache)
     cold, _ = measure(["run"], args.runs, args.cap, {"PROACTIVE_CACHE_DIR": "off"})
     print(f"  run (all modes), cache warm       {cell(warm, args.cap)}")

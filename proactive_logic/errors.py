@@ -15,12 +15,14 @@ code  meaning
 4     a planner or solver ran out of time
 5     the planner or solver does not support the problem (a PDDL feature)
 70    internal error (a bug in proactive-logic)
-130   interrupted by the user
+130   interrupted by the user (SIGINT, Ctrl-C)
+143   terminated (SIGTERM)
 ====  ===========================================================
 """
 
 from __future__ import annotations
 
+import re
 from enum import IntEnum
 
 
@@ -33,6 +35,7 @@ class ExitCode(IntEnum):
     UNSUPPORTED = 5
     INTERNAL = 70
     INTERRUPTED = 130
+    TERMINATED = 143
 
 
 EXIT_MEANINGS = {
@@ -44,6 +47,7 @@ EXIT_MEANINGS = {
     ExitCode.UNSUPPORTED: "the planner or solver does not support the problem (a PDDL feature)",
     ExitCode.INTERNAL: "internal error (a bug in proactive-logic)",
     ExitCode.INTERRUPTED: "interrupted by the user (Ctrl-C)",
+    ExitCode.TERMINATED: "terminated (SIGTERM)",
 }
 """What each exit code means: the ``--help`` epilogue is made from this, and a
 test checks it against the table above and the README's."""
@@ -120,3 +124,13 @@ class SolverTimeout(SolverError):
 
 class SolverUnsupported(SolverError):
     exit_code = ExitCode.UNSUPPORTED
+
+
+def one_line(text: str) -> str:
+    """``text`` on one line: control characters (a newline in a name, a NUL)
+    written as escapes, so that every error is exactly one line."""
+    return _CONTROL.sub(lambda m: _ESCAPES.get(m.group(), f"\\x{ord(m.group()):02x}"), text)
+
+
+_CONTROL = re.compile(r"[\x00-\x1f\x7f\u2028\u2029\x85]")
+_ESCAPES = {"\n": "\\n", "\r": "\\r", "\t": "\\t"}

@@ -6,13 +6,13 @@ import argparse
 from fractions import Fraction
 
 from .. import __version__
+from ..model.conventions import MAX_LENGTH
 from ..pipeline.decision import MODES
 from ..vocabulary import AspEncoding, Checker, EngineName, PictureFormat, PolicyName, RecognitionMethod, words
 from . import check, commands
 from .options import (
-    EXIT_CODES_HELP, Parser, conventions_option, engine_and_json, engine_options, json_option, lookahead_option,
+    EXIT_CODES_HELP, Parser, bounded, conventions_option, engine_and_json, engine_options, json_option, lookahead_option,
     planner_options, positive, rational, scenario_argument, solver_timeout_option, start_option, subcommand, system_argument,
-    whole
 )
 
 
@@ -111,7 +111,7 @@ def _check(sub) -> None:
     p.add_argument("--policy", choices=tuple(PolicyName),
                    help=f"{words(PolicyName)} (with --all: only this one)")
     p.add_argument("--properties", metavar="FILE", help="with --all: the file (default: SCENARIO/properties.toml)")
-    p.add_argument("-H", "--length", "--horizon", dest="length", type=whole, metavar="H",
+    p.add_argument("-H", "--length", "--horizon", dest="length", type=bounded(MAX_LENGTH), metavar="H",
                    help="traces of at most H steps (default: to the end of the free-run; the loop must then be "
                         "acyclic; --horizon is the old spelling)")
     lookahead_option(p, help="EqM's look-ahead K (default: the scenario's)", old_spelling=False)

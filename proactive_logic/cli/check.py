@@ -5,12 +5,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import shlex
 import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import ExitCode, InputError
-from ..io.files import check_writable
+from ..errors import ExitCode, InputError, one_line
+from ..io.files import check_writable, distinct_outputs
 from ..io.resources import builtin_scenario
 from ..loop.check import check, check_vocabulary, mentions_intention
 from ..loop.closed_loop import ClosedLoop, Policy, loop_of
@@ -54,9 +55,10 @@ def cmd_check(args: argparse.Namespace) -> int:
         if value is not None and args.all:
             raise InputError(None, option, "works with one --property; with --all each expectation sets its own "
                                            "(lookahead, length, start in the properties file)")
-    for output in (args.trace_out, args.facts_out):
-        if output is not None and output != "-":
-            check_writable(output)
+    outputs = [o for o in (args.trace_out, args.facts_out) if o is not None and o != "-"]
+    for output in outputs:
+        check_writable(output)
+    distinct_outputs(outputs)
     if args.property is not None and args.policy is None:
         raise InputError(None, "--policy", "give the policy whose loop --property is checked on")
     loops = Loops(loaded, args)
@@ -79,10 +81,12 @@ def _check_one(loaded: Loaded, loops: Loops, args: argparse.Namespace) -> int:
         from ..loop.graph import explore
 
         facts, _, den = loop_facts(explore(loop, start, args.length), formula)
-        write_output(args.facts_out, f"% proactive-logic loop facts for encodings/asp/loop.lp: {formula}\n"
-                                     f"% policy {verdict.policy}, K = {verdict.lookahead}, from {start_name}; "
-                                     f"values over den = {den}\n"
-                                     f"% run: python -m proactive_logic.loop.asp_check {args.facts_out} {verdict.length}\n"
+        # user text in the comment lines is made one line, and the file name shell-quoted: never a clause
+        write_output(args.facts_out, one_line(f"% proactive-logic loop facts for encodings/asp/loop.lp: {formula}") + "\n"
+                                     + one_line(f"% policy {verdict.policy}, K = {verdict.lookahead}, from {start_name}; "
+                                                f"values over den = {den}") + "\n"
+                                     + one_line(f"% run: python -m proactive_logic.loop.asp_check "
+                                                f"{shlex.quote(args.facts_out)} {verdict.length}") + "\n"
                                      + facts)
     if args.trace_out and not verdict.holds:
         write_output(args.trace_out, json.dumps(trace_json(system, verdict, loaded.source, start_name), indent=2) + "\n")

@@ -5,14 +5,15 @@ arguments name, call the layer that does the work and print with
 from __future__ import annotations
 
 import argparse
+import shlex
 import sys
 from pathlib import Path
 
 from ..engines.protocol import make_engine, prepare
-from ..errors import ExitCode, InputError
+from ..errors import ExitCode, InputError, one_line
 from ..hirr.files import recognize_files
 from ..io.explicit_json import dumps_explicit_system
-from ..io.files import check_writable, write_atomically
+from ..io.files import check_writable, output_directory, write_atomically
 from ..io.resources import builtin_scenario
 from ..pipeline.decision import MODES
 from ..progress import Progress
@@ -146,7 +147,7 @@ def cmd_graph(args: argparse.Namespace) -> int:
     start = overlay[0].state if overlay else loaded.state(start_of(loaded, args))
     scene = build_scene(system, start, title, overlay, overlay_title)
     write_atomically(args.output, draw(scene, fmt))
-    print(f"wrote {args.output} ({fmt}, {len(scene.nodes)} states, {len(scene.edges)} edges)", file=sys.stderr)
+    print(one_line(f"wrote {args.output} ({fmt}, {len(scene.nodes)} states, {len(scene.edges)} edges)"), file=sys.stderr)
     return ExitCode.OK
 
 
@@ -175,8 +176,10 @@ def cmd_export_facts(args: argparse.Namespace) -> int:
             current = [args.state] if args.state else list(system.states)
         facts = explicit_facts(system, current, d)  # scaled by the whole model's denominator, as the header says
         programs = "encodings/asp/eqm.lp"
-    header = (f"% proactive-logic facts for {programs}, from {loaded.source}\n"
-              f"% run: python -m clingo {programs} {args.output} -c horizon={lookahead} -c den={d}\n")
+    # user text in the comment lines is made one line, and the file name shell-quoted: never a clause
+    header = (one_line(f"% proactive-logic facts for {programs}, from {loaded.source}") + "\n"
+              + one_line(f"% run: python -m clingo {programs} {shlex.quote(args.output)} -c horizon={lookahead} -c den={d}")
+              + "\n")
     write_output(args.output, header + facts)
     return ExitCode.OK
 
@@ -195,6 +198,7 @@ def cmd_prove(args: argparse.Namespace) -> int:
         for t in CATALOGUE:
             print(f"{t.name}: {t.statement} [{t.conventions.name}; expected {t.expected}]")
         return ExitCode.OK
+    output_directory(args.output_dir, create=False)
     records = []
     with Progress(len(theorems), "prove") as progress:
         for t in theorems:

@@ -9,7 +9,7 @@ import sys
 from typing import Callable
 
 from ..engines.protocol import make_engine
-from ..errors import ExitCode, InputError
+from ..errors import ExitCode, InputError, one_line
 from ..io.files import write_atomically
 from ..model.conventions import NAMED as CONVENTIONS
 from ..model.conventions import Conventions
@@ -53,7 +53,7 @@ def write_output(output: str, text: str) -> None:
         sys.stdout.write(text)
     else:
         write_atomically(output, text)
-        print(f"wrote {output}", file=sys.stderr)
+        print(one_line(f"wrote {output}"), file=sys.stderr)
 
 
 def print_json(data: object) -> None:

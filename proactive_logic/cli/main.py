@@ -7,7 +7,8 @@ import os
 import sys
 from typing import Sequence
 
-from ..errors import ExitCode, InputError, ModelError, ProactiveError
+from ..errors import ExitCode, InputError, ModelError, ProactiveError, one_line
+from ..io.files import begin_command
 from .arguments import build_parser
 
 FLAGS = {"state": "--state", "policy": "--policy", "lookahead": "--lookahead", "length": "--length",
@@ -27,6 +28,7 @@ def _as_given(error: ProactiveError) -> ProactiveError:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    begin_command()
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
@@ -38,9 +40,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args.func(args))
     except ProactiveError as error:
-        print(f"proactive: {_as_given(error)}", file=sys.stderr)
+        print(f"proactive: {one_line(str(_as_given(error)))}", file=sys.stderr)
         return int(error.exit_code)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as interrupt:
+        if type(interrupt).__name__ == "Terminated":    # SIGTERM (proactive_logic.cli.Terminated)
+            print("proactive: terminated", file=sys.stderr)
+            return int(ExitCode.TERMINATED)
         print("proactive: interrupted", file=sys.stderr)
         return int(ExitCode.INTERRUPTED)
     except BrokenPipeError:
@@ -48,5 +53,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Exception as error:  # a bug: one line, unless debugging
         if os.environ.get("PROACTIVE_DEBUG"):
             raise
-        print(f"proactive: internal error: {type(error).__name__}: {error} (set PROACTIVE_DEBUG=1 for a traceback)", file=sys.stderr)
+        print(one_line(f"proactive: internal error: {type(error).__name__}: {error}") +
+              " (set PROACTIVE_DEBUG=1 for a traceback)", file=sys.stderr)
         return int(ExitCode.INTERNAL)

@@ -10,12 +10,13 @@ both (K everywhere but ``check``, where it is H) and stays accepted.
 from __future__ import annotations
 
 import argparse
+import math
 from fractions import Fraction
 
 from ..errors import EXIT_MEANINGS, ExitCode
 from ..exact import parse_fraction
 from ..hirr.planner import DEFAULT_PLANNER, DEFAULT_TIMEOUT
-from ..model.conventions import NAMED as CONVENTIONS
+from ..model.conventions import MAX_LOOKAHEAD, NAMED as CONVENTIONS
 from ..vocabulary import CLI_ENGINES, AspEncoding
 
 EXIT_CODES_HELP = "exit codes:\n" + "".join(f"  {int(code):<3} {meaning}\n" for code, meaning in EXIT_MEANINGS.items())
@@ -67,6 +68,16 @@ def whole(text: str) -> int:
     return value
 
 
+def bounded(maximum: int):
+    """A whole number of at most ``maximum``."""
+    def read(text: str) -> int:
+        value = whole(text)
+        if value > maximum:
+            raise argparse.ArgumentTypeError(f"must be at most {maximum}, got {value}")
+        return value
+    return read
+
+
 def positive(text: str) -> int:
     value = whole(text)
     if value < 1:
@@ -92,7 +103,13 @@ def seconds(text: str) -> float:
         raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
     if not value > 0:
         raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
+    if not math.isfinite(value) or value > MAX_SECONDS:
+        raise argparse.ArgumentTypeError(f"must be at most {MAX_SECONDS} seconds, got {text}")
     return value
+
+
+MAX_SECONDS = 10**7
+"""The longest time limit (about 4 months): ``inf`` and ``nan`` are not time limits."""
 
 
 def subcommand(sub, name: str, help: str, description: str) -> argparse.ArgumentParser:
@@ -106,7 +123,7 @@ def lookahead_option(p: argparse.ArgumentParser, default: int | None = None, hel
                      old_spelling: bool = True) -> None:
     """``-K/--lookahead``; ``--horizon`` too unless the command uses it for H (``check``)."""
     flags = ("-K", "--lookahead", "--horizon") if old_spelling else ("-K", "--lookahead")
-    p.add_argument(*flags, dest="lookahead", type=whole, metavar="K", default=default,
+    p.add_argument(*flags, dest="lookahead", type=bounded(MAX_LOOKAHEAD), metavar="K", default=default,
                    help=help or "EqM's look-ahead K (default: the system's own; --horizon is the old spelling)")
 
 

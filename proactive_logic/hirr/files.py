@@ -32,6 +32,8 @@ from .posterior import cost_difference_recognition
 from .recognition import recognize
 
 _TOKEN = re.compile(r"\(|\)|[^\s()]+")
+MAX_NESTING = 32
+"""The deepest parentheses of a goal or an observation (a goal is a conjunction of literals)."""
 
 
 def _sexp(text: str):
@@ -41,6 +43,8 @@ def _sexp(text: str):
     stack: list[list] = [[]]
     for tok in tokens:
         if tok == "(":
+            if len(stack) > MAX_NESTING:
+                raise ValueError(f"nested more than {MAX_NESTING} deep")
             stack.append([])
         elif tok == ")":
             if len(stack) == 1:
@@ -78,6 +82,11 @@ def _literals(expr, pddl: PddlModel) -> list[Literal]:
     return [Literal(atom, True)]
 
 
+def _excerpt(text: str, width: int = 80) -> str:
+    """A line as a message quotes it: at most ``width`` characters."""
+    return text if len(text) <= width else text[:width - 3] + "..."
+
+
 def _entries(path: str | Path) -> Iterator[tuple[int, str]]:
     """(line number, text) of the file's lines that are neither blank nor comments."""
     for number, line in enumerate(read_text(path).splitlines(), 1):
@@ -93,7 +102,7 @@ def read_goals(path: str | Path, pddl: PddlModel) -> tuple[Goal, ...]:
         try:
             literals = _literals(_sexp(text), pddl)
         except ValueError as error:
-            raise InputError(str(path), f"line {number}", f"bad goal {text!r}: {error}") from None
+            raise InputError(str(path), f"line {number}", f"bad goal {_excerpt(text)!r}: {error}") from None
         name = " ".join(_TOKEN.findall(text)).replace("( ", "(").replace(" )", ")")
         if name in seen:
             raise InputError(str(path), f"line {number}", f"goal {name} is already on line {seen[name]}")
@@ -121,7 +130,7 @@ def read_observations(path: str | Path, pddl: PddlModel) -> tuple[tuple[int, str
         try:
             name, args = _ground_action(text.lower())
         except ValueError as error:
-            raise InputError(str(path), f"line {number}", f"bad action {text!r}: {error}") from None
+            raise InputError(str(path), f"line {number}", f"bad action {_excerpt(text)!r}: {error}") from None
         if name not in pddl.actions:
             raise InputError(str(path), f"line {number}", f"unknown action {name!r}")
         try:

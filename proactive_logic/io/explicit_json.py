@@ -25,6 +25,7 @@ from typing import Any
 
 from ..errors import InputError, ModelError
 from ..exact import format_degree, parse_degree
+from ..model.conventions import MAX_LOOKAHEAD
 from ..model.system import ExplicitState, ExplicitSystem
 from ..model.atoms import split_atom
 from .files import as_written, old_spelling, read_bytes, write_atomically
@@ -50,6 +51,11 @@ def _loads(text: str, file: str) -> Any:
         raise InputError(file, None, str(error)) from None
     except RecursionError:
         raise InputError(file, None, "malformed JSON: nested too deeply") from None
+
+
+def refuse_duplicate_keys(pairs: list[tuple[str, Any]]) -> dict:
+    """``json``'s ``object_pairs_hook`` for every JSON input: ``ValueError`` on a duplicate key."""
+    return _no_duplicates(pairs)
 
 
 def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict:
@@ -153,6 +159,8 @@ def _lookahead(data: dict, file: str) -> int:
     lookahead = int(lookahead_raw)
     if lookahead < 0:
         raise InputError(file, key, f"must be >= 0, got {lookahead}")
+    if lookahead > MAX_LOOKAHEAD:
+        raise InputError(file, key, f"must be at most {MAX_LOOKAHEAD}, got {lookahead}")
     return lookahead
 
 

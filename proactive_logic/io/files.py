@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import stat
 import tempfile
 from pathlib import Path
 
@@ -31,55 +32,120 @@ def old_spelling(data: dict, new: str, place: str, fail) -> dict:
     return {(new if key == old else key): value for key, value in data.items()}
 
 
-def read_text(path: Path | str) -> str:
+MAX_INPUT_BYTES = 1 << 30
+"""The largest input file read (1 GiB: a million-state explicit system is about 400 MB)."""
+
+
+def _checked_input(path: Path | str) -> Path:
+    """``path`` if it names a regular file of at most :data:`MAX_INPUT_BYTES`,
+    else :class:`InputError`.  FIFOs, devices and sockets are refused before
+    they are opened (reading one could block forever or never end)."""
     path = Path(path)
     try:
-        return path.read_text(encoding="utf-8")
+        info = os.stat(path)
     except FileNotFoundError:
         raise InputError(str(path), None, "no such file") from None
-    except IsADirectoryError:
-        raise InputError(str(path), None, "is a directory, expected a file") from None
-    except UnicodeDecodeError as error:
-        raise InputError(str(path), f"byte {error.start}", "not UTF-8 text") from None
-    except OSError as error:
-        raise InputError(str(path), None, error.strerror or str(error)) from None
+    except (OSError, ValueError) as error:     # a name too long, a null byte, a loop of links ...
+        raise InputError(str(path), None, f"cannot read: {getattr(error, 'strerror', None) or error}") from None
+    if stat.S_ISDIR(info.st_mode):
+        raise InputError(str(path), None, "is a directory, expected a file")
+    if not stat.S_ISREG(info.st_mode):
+        raise InputError(str(path), None, "is not a regular file (a FIFO, a device or a socket?)")
+    if info.st_size > MAX_INPUT_BYTES:
+        raise InputError(str(path), None, f"is {info.st_size} bytes, more than the limit of {MAX_INPUT_BYTES} bytes")
+    return path
 
 
 def read_bytes(path: Path | str) -> bytes:
-    """The bytes of a file (JSON readers decode them), with :func:`read_text`'s errors."""
-    path = Path(path)
+    """The bytes of a regular input file (see :func:`_checked_input`), every problem one :class:`InputError`."""
+    path = _checked_input(path)
+    note_input(path)
     try:
         return path.read_bytes()
-    except FileNotFoundError:
-        raise InputError(str(path), None, "no such file") from None
-    except IsADirectoryError:
-        raise InputError(str(path), None, "is a directory, expected a file") from None
     except OSError as error:
         raise InputError(str(path), None, error.strerror or str(error)) from None
 
 
-def check_writable(path: Path | str) -> Path:
-    """The directory of ``path``, after checking that a file can be written there
-    (call it before long work, so that a bad output name fails first)."""
+def read_text(path: Path | str) -> str:
+    """The UTF-8 text of a regular input file (see :func:`read_bytes`)."""
+    data = read_bytes(path)
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise InputError(str(path), f"byte {error.start}", "not UTF-8 text") from None
+
+
+_INPUTS: set[tuple[int, int]] = set()
+_OUTPUTS: dict[tuple[int, int], str] = {}
+
+
+def begin_command() -> None:
+    """Forget the inputs and outputs of the previous command (``main`` calls it)."""
+    _INPUTS.clear()
+    _OUTPUTS.clear()
+
+
+def note_input(path: Path | str) -> None:
+    """Remember that this command reads ``path``: no output may replace it."""
+    try:
+        info = os.stat(path)
+    except (OSError, ValueError):
+        return
+    _INPUTS.add((info.st_dev, info.st_ino))
+
+
+def output_target(path: Path | str) -> Path:
+    """Where writing ``path`` writes: a symbolic link is followed (the file it
+    names is replaced, the link stays).  A target that is not a regular file
+    (a FIFO, a device, ``/proc/self/fd/1``), one of the command's inputs or
+    an earlier output of the same command is refused."""
     path = Path(path)
-    directory = path.parent if str(path.parent) else Path(".")
-    if not directory.is_dir():
-        raise InputError(str(path), None, f"directory {str(directory)!r} does not exist")
-    if path.is_dir():
+    try:
+        target = Path(os.path.realpath(path)) if path.is_symlink() else path
+        info = os.stat(target) if target.exists() else None
+    except (OSError, ValueError) as error:
+        raise InputError(str(path), None, f"cannot write: {getattr(error, 'strerror', None) or error}") from None
+    if info is not None and stat.S_ISDIR(info.st_mode):
         raise InputError(str(path), None, "is a directory, expected a file name")
+    if info is not None and not stat.S_ISREG(info.st_mode):
+        raise InputError(str(path), None, "is not a regular file (a FIFO, a device or a socket?): not replaced")
+    if info is not None and (info.st_dev, info.st_ino) in _INPUTS:
+        raise InputError(str(path), None, "is one of this command's inputs: not overwritten")
+    if info is not None and (info.st_dev, info.st_ino) in _OUTPUTS:
+        raise InputError(str(path), None, f"is already this command's output {_OUTPUTS[(info.st_dev, info.st_ino)]!r}")
+    return target
+
+
+def check_writable(path: Path | str) -> Path:
+    """The directory of ``path``'s target (:func:`output_target`), after
+    checking that a file can be written there (call it before long work, so
+    that a bad output name fails first)."""
+    target = output_target(path)
+    directory = target.parent if str(target.parent) else Path(".")
+    try:
+        exists = directory.is_dir()
+    except (OSError, ValueError):
+        exists = False
+    if not exists:
+        raise InputError(str(path), None, f"directory {str(directory)!r} does not exist")
     if not os.access(directory, os.W_OK):
         raise InputError(str(path), None, f"cannot write in directory {str(directory)!r}")
+    if len(target.name.encode()) > 255 - 16:     # room for the temporary file's prefix and suffix
+        raise InputError(str(path), None, "the file name is too long")
     return directory
 
 
 def write_atomically(path: Path | str, text: str | bytes) -> None:
-    """Write ``text`` (or bytes) to ``path`` through a temporary file and a rename."""
-    path = Path(path)
-    directory = check_writable(path)
+    """Write ``text`` (or bytes) to ``path`` (its target: :func:`output_target`)
+    through a private temporary file and a rename; the temporary file never
+    outlives the call, whatever interrupts it."""
+    given = Path(path)
+    directory = check_writable(given)
+    path = output_target(given)
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
     except OSError as error:
-        raise InputError(str(path), None, f"cannot write here: {error.strerror or error}") from None
+        raise InputError(str(given), None, f"cannot write here: {error.strerror or error}") from None
     try:
         mask = os.umask(0)
         os.umask(mask)
@@ -88,11 +154,42 @@ def write_atomically(path: Path | str, text: str | bytes) -> None:
         with os.fdopen(fd, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8"})) as handle:
             handle.write(text)
         os.replace(tmp, path)
+        written = os.stat(path)
+        _OUTPUTS[(written.st_dev, written.st_ino)] = str(given)
     except BaseException as error:
         try:
             os.unlink(tmp)
         except FileNotFoundError:
             pass
         if isinstance(error, OSError):
-            raise InputError(str(path), None, f"cannot write: {error.strerror or error}") from None
+            raise InputError(str(given), None, f"cannot write: {error.strerror or error}") from None
         raise
+
+
+def distinct_outputs(paths: list) -> None:
+    """Refuse two outputs of one command that are the same file (checked before the work)."""
+    seen: dict[str, str] = {}
+    for path in paths:
+        key = os.path.realpath(path)
+        if key in seen:
+            raise InputError(str(path), None, f"is the same file as the output {seen[key]!r}")
+        seen[key] = str(path)
+
+
+def output_directory(path: Path | str, create: bool = True) -> Path:
+    """``path`` as a directory to write into, made if need be (``create=False``:
+    only checked, before the work); one :class:`InputError` otherwise."""
+    path = Path(path)
+    try:
+        if not create:
+            if path.exists() and not path.is_dir():
+                raise FileExistsError
+            return path
+        path.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise InputError(str(path), None, "is a file, expected a directory") from None
+    except (OSError, ValueError) as error:
+        raise InputError(str(path), None, f"cannot make this directory: {getattr(error, 'strerror', None) or error}") from None
+    if not os.access(path, os.W_OK):
+        raise InputError(str(path), None, "cannot write in this directory")
+    return path

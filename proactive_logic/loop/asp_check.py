@@ -170,7 +170,20 @@ def main(argv: list[str] | None = None) -> int:
     if len(args) != 2 or not args[1].isdigit():
         print("usage: python -m proactive_logic.loop.asp_check FACTS.lp H", file=sys.stderr)
         return 2
-    found = solve_incrementally(read_text(args[0]), int(args[1]))
+    from ..errors import ProactiveError, one_line
+
+    try:
+        found = solve_incrementally(read_text(args[0]), int(args[1]))
+    except ProactiveError as error:
+        print(f"proactive_logic.loop.asp_check: {one_line(str(error))}", file=sys.stderr)
+        return int(error.exit_code)
+    except RuntimeError as error:   # clingo could not parse or ground the file
+        print(f"proactive_logic.loop.asp_check: {one_line(args[0])}: not a facts file of proactive check "
+              f"({one_line(str(error)) or 'clingo failed'})", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("proactive_logic.loop.asp_check: interrupted", file=sys.stderr)
+        return 130
     if found is None:
         print(f"no violating trace up to H = {args[1]}: the formula holds")
         return 0

@@ -27,6 +27,7 @@ from pathlib import Path
 from ..errors import InputError
 from ..io.files import as_written, old_spelling, read_text
 from ..ltlf.syntax import Formula, parse
+from ..model.conventions import MAX_LENGTH, MAX_LOOKAHEAD
 from ..scenario.reader import Reader
 from .closed_loop import POLICIES
 
@@ -104,8 +105,8 @@ def read_properties(path: Path | str) -> tuple[Property, ...]:
             start = e.get("start")
             if start is not None and not isinstance(start, str):
                 raise fail(f"{eplace}.start", "expected a state name")
-            K = whole(e["lookahead"], f"{eplace}.lookahead") if "lookahead" in e else None
-            H = whole(e["length"], f"{eplace}.{length_key}") if "length" in e else None
+            K = r.integer(e["lookahead"], f"{eplace}.lookahead", 0, MAX_LOOKAHEAD) if "lookahead" in e else None
+            H = r.integer(e["length"], f"{eplace}.{length_key}", 0, MAX_LENGTH) if "length" in e else None
             policies = [k for k in e if k in POLICIES]
             if not policies:
                 raise fail(eplace, f"expected an outcome for at least one policy ({', '.join(POLICIES)})")

@@ -40,6 +40,14 @@ from ..exact import ONE, ZERO
 
 INAPPLICABLE_BENEFIT = ZERO
 
+MAX_LOOKAHEAD = 10_000
+"""The largest look-ahead K accepted anywhere (files, command line, explicit
+systems built in Python): K = 1000 takes seconds on a long chain, 10,000 about
+a minute; beyond that a run only looks as if it never ends."""
+MAX_LENGTH = 100_000
+"""The largest trace length H of ``check`` (files and command line); the
+checkers stop at the longest trace of an acyclic loop whatever H is."""
+
 
 class DeadEnd(str, Enum):
     NO_FUTURE = "no-future"

@@ -16,6 +16,7 @@ from typing import Hashable, Mapping, Protocol, TypeAlias, runtime_checkable
 
 from ..errors import ModelError
 from ..exact import ONE, ZERO, format_degree
+from .conventions import MAX_LOOKAHEAD
 
 Atom: TypeAlias = str
 """A ground atom written ``pred`` or ``pred(arg1,arg2)`` without spaces."""
@@ -102,6 +103,8 @@ class ExplicitSystem:
     def __post_init__(self) -> None:
         if not isinstance(self.lookahead, int) or isinstance(self.lookahead, bool) or self.lookahead < 0:
             raise ModelError("lookahead", f"must be a whole number >= 0, got {self.lookahead!r}")
+        if self.lookahead > MAX_LOOKAHEAD:
+            raise ModelError("lookahead", f"must be at most {MAX_LOOKAHEAD}, got {self.lookahead}")
         if not self.states:
             raise ModelError("states", "there must be at least one state")
         object.__setattr__(self, "_actions", tuple(sorted(self.action_map)))

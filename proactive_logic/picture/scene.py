@@ -16,6 +16,7 @@ from fractions import Fraction
 from pathlib import Path
 
 from ..errors import InputError
+from ..io.explicit_json import refuse_duplicate_keys
 from ..io.files import read_text
 from ..model.atoms import family
 from ..model.system import DynamicSystem, ExplicitSystem, StateKey
@@ -178,11 +179,13 @@ def trace_overlay(path: Path | str, system: DynamicSystem) -> tuple[list[Overlay
 
     file = str(path)
     try:
-        data = json.loads(read_text(path))
+        data = json.loads(read_text(path), object_pairs_hook=refuse_duplicate_keys)
     except json.JSONDecodeError as error:
         raise InputError(file, f"line {error.lineno} column {error.colno}", f"not valid JSON: {error.msg}") from None
     except RecursionError:
         raise InputError(file, None, "nested too deeply") from None
+    except ValueError as error:         # a duplicate key, as the explicit-system reader refuses them
+        raise InputError(file, None, str(error)) from None
     if not isinstance(data, dict) or data.get("format") != TRACE_FORMAT:
         raise InputError(file, "format", f"expected a trace file of format {TRACE_FORMAT!r}")
     steps = data.get("steps")

@@ -14,6 +14,7 @@ from ..exact import format_decimal
 from ..model.atoms import family
 from ..model.opportunity import Opportunity
 from ..model.system import DynamicSystem
+from ..scenario.spec import fill
 from ..scenario.system import ScenarioSystem
 from ..vocabulary import Source
 from .decision import Decision
@@ -33,10 +34,7 @@ def activity(system: DynamicSystem, o: Opportunity) -> str:
         spec = next(s for s in system.scenario.schemes if s.name == ground.scheme)
         params = [p.name for p in system.scenario.pddl.actions[spec.action].parameters]
         values = {p: v.replace("_", " ") for p, v in zip(params, ground.pddl.args)}
-        try:
-            text = spec.describe.format(**values)
-        except (KeyError, IndexError, ValueError):
-            text = spec.describe
+        text = fill(spec.describe, values)
     steps = f"{o.k} step" + ("s" if o.k != 1 else "")
     if o.kind == 0 or o.k == 0:
         return f"{text} now"

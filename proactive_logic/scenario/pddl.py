@@ -18,8 +18,9 @@ from pathlib import Path
 from typing import Callable, Iterator
 
 from ..errors import InputError, UnsupportedInput
+from ..io.files import note_input
 from ..model.atoms import ground_text, split_atom
-from .pddl_data import Expr, PddlData, cached, expression_text as _text, from_problem
+from .pddl_data import Expr, PddlData, action_costs, cached, expression_text as _text, from_problem, light_environment
 
 StateTest = Callable[[frozenset[str]], bool]
 _LOADED: dict[tuple[str, str, str, str], "PddlModel"] = {}
@@ -112,16 +113,26 @@ class PddlModel:
         self._grounded: dict[str, tuple[GroundAction, ...]] = {}
 
     def _read(self, domain: Path, problem: Path) -> PddlData:
-        """Parse with unified-planning (imported here: two seconds of start-up) and check."""
+        """Parse with unified-planning's reader and check.  The reader runs in a
+        light environment (:func:`~.pddl_data.light_environment`: 0.4 s instead of 2 s);
+        if that fails in any way the reader runs again in unified-planning's
+        own environment, whose outcome (a problem, or the error we report) is
+        the one that counts."""
         from unified_planning.io import PDDLReader
 
-        parsed = self._problem = self._parse(PDDLReader, domain, problem)
+        parsed = None
+        try:
+            parsed = PDDLReader(environment=light_environment()).parse_problem(str(domain), str(problem))
+        except Exception:  # noqa: BLE001 -- any failure: the full reader decides, and words the error
+            pass
+        if parsed is None:
+            parsed = self._problem = self._parse(PDDLReader, domain, problem)
         self._check_domain_name(domain, problem)
         for fluent in parsed.fluents:
             if not fluent.type.is_bool_type():
                 raise UnsupportedInput(self.domain_file, f"function {fluent.name}",
                                        "numeric fluents are not supported (only Boolean predicates)")
-        return from_problem(parsed, _type_name, self._action_costs(parsed))
+        return from_problem(parsed, _type_name, action_costs(parsed, self.domain_file))
 
     @property
     def problem(self):
@@ -133,32 +144,12 @@ class PddlModel:
             self._problem = self._parse(PDDLReader, Path(self.domain_file), Path(self.problem_file))
         return self._problem
 
-    def _action_costs(self, problem) -> dict[str, int] | None:
-        """Each action's cost under ``(:metric minimize (total-cost))``; ``None``
-        without action costs (every action costs 1).  A cost that depends on
-        the action's arguments is not supported."""
-        from unified_planning.model.metrics import MinimizeActionCosts
-
-        metrics = [m for m in problem.quality_metrics if isinstance(m, MinimizeActionCosts)]
-        if not metrics:
-            return None
-        costs = {}
-        for action in problem.actions:
-            value = metrics[0].get_action_cost(action)
-            if value is None or not (value.is_int_constant() or value.is_real_constant()):
-                raise UnsupportedInput(self.domain_file, f"action {action.name}",
-                                       f"action costs that depend on the arguments are not supported (cost {value})")
-            number = value.constant_value()
-            if number < 0 or number != int(number):
-                raise UnsupportedInput(self.domain_file, f"action {action.name}",
-                                       f"action costs must be whole numbers >= 0, got {number}")
-            costs[action.name] = int(number)
-        return costs
-
     @classmethod
     def load(cls, domain: Path, problem: Path) -> "PddlModel":
         """A parsed domain and problem, read once per process for the same files
         with the same content (the cache is keyed by both files' bytes)."""
+        note_input(domain)           # no output of this command may replace them
+        note_input(problem)
         if not (Path(domain).is_file() and Path(problem).is_file()):
             return cls(domain, problem)  # the constructor says what is wrong with the files
         try:

@@ -35,6 +35,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
+from ..errors import UnsupportedInput
+
 Expr = tuple
 FORMAT_VERSION = "proactive-logic/pddl-data@1"
 
@@ -71,6 +73,36 @@ class PddlData:
     action_costs: dict[str, int] | None
 
 
+def light_environment():
+    """A unified-planning ``Environment`` without its engine factory.
+
+    Building the factory imports every planner's configuration space
+    (ConfigSpace, scipy.stats): 1.7 s of the 2.1 s a cold PDDL read takes.
+    Reading PDDL never uses it, so this environment has the same type
+    manager, expression manager and walkers as ``Environment()`` and no
+    factory.  A problem read in it is only turned into :class:`PddlData`;
+    :attr:`~.pddl.PddlModel.problem`, which a planner may solve, is read in
+    unified-planning's global environment."""
+    import unified_planning.model as model
+    import unified_planning.model.type_manager as type_manager
+    import unified_planning.model.walkers as walkers
+    from unified_planning.environment import Environment
+
+    env = Environment.__new__(Environment)
+    env._type_manager = type_manager.TypeManager()
+    env._factory = None
+    env._tc = walkers.TypeChecker(env)
+    env._expression_manager = model.ExpressionManager(env)
+    env._free_vars_oracle = model.FreeVarsOracle()
+    env._simplifier = walkers.Simplifier(env)
+    env._substituter = walkers.Substituter(env)
+    env._free_vars_extractor = walkers.FreeVarsExtractor()
+    env._names_extractor = walkers.NamesExtractor()
+    env._credits_stream = None
+    env._error_used_name = True
+    return env
+
+
 # -- from unified-planning --------------------------------------------------------------------------
 def from_problem(problem, type_name: Callable, costs: dict[str, int] | None) -> PddlData:
     """The data of a parsed unified-planning problem (checked by the caller)."""
@@ -85,6 +117,29 @@ def from_problem(problem, type_name: Callable, costs: dict[str, int] | None) -> 
         actions[a.name] = ActionData(a.name, tuple(Parameter(p.name, type_name(p.type)) for p in a.parameters),
                                      tuple(_expr(p) for p in a.preconditions), effects)
     return PddlData(predicates, objects, by_type, initial, actions, costs)
+
+
+def action_costs(problem, domain_file: str) -> dict[str, int] | None:
+    """Each action's cost under ``(:metric minimize (total-cost))``; ``None``
+    without action costs (every action costs 1).  A cost that depends on
+    the action's arguments is not supported."""
+    from unified_planning.model.metrics import MinimizeActionCosts
+
+    metrics = [m for m in problem.quality_metrics if isinstance(m, MinimizeActionCosts)]
+    if not metrics:
+        return None
+    costs = {}
+    for action in problem.actions:
+        value = metrics[0].get_action_cost(action)
+        if value is None or not (value.is_int_constant() or value.is_real_constant()):
+            raise UnsupportedInput(domain_file, f"action {action.name}",
+                                   f"action costs that depend on the arguments are not supported (cost {value})")
+        number = value.constant_value()
+        if number < 0 or number != int(number):
+            raise UnsupportedInput(domain_file, f"action {action.name}",
+                                   f"action costs must be whole numbers >= 0, got {number}")
+        costs[action.name] = int(number)
+    return costs
 
 
 def _ground(atom: Expr) -> str:

@@ -20,11 +20,12 @@ class Reader:
     def fail(self, place: str, problem: str) -> InputError:
         return InputError(self.file, place, problem)
 
-    def table(self, data: Any, place: str, allowed: set[str], required: set[str] = frozenset()) -> dict:
+    def table(self, data: Any, place: str, allowed: set[str] | None, required: set[str] = frozenset()) -> dict:
+        """``data`` if it is a table with only ``allowed`` keys (any keys: ``None``) and the ``required`` ones."""
         if not isinstance(data, dict):
             raise self.fail(place, f"expected a table, got {type(data).__name__}")
         for key in data:
-            if key not in allowed:
+            if allowed is not None and key not in allowed:
                 raise self.fail(_join(place, key), f"unknown key (expected one of {', '.join(sorted(allowed))})")
         for key in sorted(required):
             if key not in data:
@@ -46,11 +47,13 @@ class Reader:
             raise self.fail(place, f"expected a list of strings, got {type(value).__name__}")
         return [self.string(v, f"{place}[{i}]") for i, v in enumerate(value)]
 
-    def integer(self, value: Any, place: str, minimum: int | None = None) -> int:
+    def integer(self, value: Any, place: str, minimum: int | None = None, maximum: int | None = None) -> int:
         if not isinstance(value, int) or isinstance(value, bool):
             raise self.fail(place, f"expected a whole number, got {value!r}")
         if minimum is not None and value < minimum:
             raise self.fail(place, f"must be >= {minimum}, got {value}")
+        if maximum is not None and value > maximum:
+            raise self.fail(place, f"must be at most {maximum}, got {value}")
         return value
 
     def degree(self, value: Any, place: str) -> Fraction:

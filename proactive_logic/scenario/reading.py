@@ -33,11 +33,17 @@ def _load_toml(file: Path, chain: tuple[Path, ...]) -> dict:
     other value replaces the parent's.  ``domain`` and ``problem`` stay
     relative to the file that names them.
     """
+    if len(chain) >= MAX_EXTENDS:
+        raise InputError(str(file), "extends", f"more than {MAX_EXTENDS} scenarios extend each other")
     text = read_text(file)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise InputError(str(file), None, f"malformed TOML: {error}") from None
+    except RecursionError:
+        raise InputError(str(file), None, "malformed TOML: nested too deeply") from None
+    if _depth(data) > MAX_DEPTH:
+        raise InputError(str(file), None, f"nested more than {MAX_DEPTH} deep (no scenario needs that)")
     for key in ("domain", "problem"):
         if isinstance(data.get(key), str):
             data[key] = str(file.parent / data[key])
@@ -46,12 +52,29 @@ def _load_toml(file: Path, chain: tuple[Path, ...]) -> dict:
         return data
     if not isinstance(parent_name, str):
         raise InputError(str(file), "extends", "expected the path of a scenario file")
-    parent = (file.parent / parent_name).resolve()
-    if parent.is_dir():
-        parent = parent / SCENARIO_FILE
+    try:
+        parent = (file.parent / parent_name).resolve()
+        if parent.is_dir():
+            parent = parent / SCENARIO_FILE
+    except (OSError, ValueError) as error:       # a name too long, a null byte ...
+        raise InputError(str(file), "extends", f"cannot read it: {getattr(error, 'strerror', None) or error}") from None
     if parent in chain or parent == file.resolve():
         raise InputError(str(file), "extends", "scenarios extend each other in a cycle")
     return _merge(_load_toml(parent, (*chain, file.resolve())), data, "")
+
+
+MAX_EXTENDS = 32
+"""The longest chain of ``extends``."""
+MAX_DEPTH = 32
+"""The deepest nesting of tables and arrays in a scenario file (hiking's is 4)."""
+
+
+def _depth(value, limit: int = MAX_DEPTH + 1) -> int:
+    """How deeply ``value`` nests (counting stops past ``limit``)."""
+    if limit <= 0 or not isinstance(value, (dict, list)):
+        return 0
+    children = value.values() if isinstance(value, dict) else value
+    return 1 + max((_depth(v, limit - 1) for v in children), default=0)
 
 
 def _merge(base: dict, over: dict, path: str) -> dict:

@@ -10,6 +10,7 @@ from typing import Any
 
 from ..io.files import as_written, old_spelling
 from ..model.atoms import Condition, Effect, Pattern, parse_literal, split_atom
+from ..model.conventions import MAX_LOOKAHEAD
 from ..model.des_change import DesChange
 from ..errors import ModelError
 from ..model.system import Atoms, Goal, Literal
@@ -17,6 +18,7 @@ from ..vocabulary import Mode, RecognitionMethod, words
 from .pddl import PddlModel
 from .reader import Reader
 from .spec import (
+    placeholders,
     COMBINE_MODES, FORMAT, Clock, Desirability, DesRule, FreeRunRule, ObservedRun, Scenario, SchemeSpec
 )
 
@@ -68,7 +70,7 @@ def build(data: dict, file: Path) -> Scenario:
     directory = file.parent
     # _load_toml has made both paths relative to the file that names them
     pddl = PddlModel.load(Path(r.string(top["domain"], "domain")), Path(r.string(top["problem"], "problem")))
-    lookahead = r.integer(top["lookahead"], lookahead_key, minimum=0)
+    lookahead = r.integer(top["lookahead"], lookahead_key, minimum=0, maximum=MAX_LOOKAHEAD)
     human, robot = _agents(r, top, pddl)
     clock = _clock(r, top, pddl)
     atoms = _Atoms(r, pddl, clock)
@@ -174,7 +176,7 @@ def _desirability(r: Reader, top: dict, atoms: _Atoms) -> Desirability:
 
 def _schemes(r: Reader, top: dict, pddl: PddlModel, robot: tuple[str, ...], atoms: _Atoms) -> tuple[SchemeSpec, ...]:
     schemes = []
-    for name, raw in r.table(top["schemes"], "schemes", set(top["schemes"])).items():
+    for name, raw in r.table(top["schemes"], "schemes", None).items():
         place = f"schemes.{name}"
         spec = r.table(raw, place, {"action", "outcomes", "describe"}, {"action"})
         action = r.string(spec["action"], f"{place}.action")
@@ -190,6 +192,13 @@ def _schemes(r: Reader, top: dict, pddl: PddlModel, robot: tuple[str, ...], atom
                 raise r.fail(f"{place}.outcomes", "expected a non-empty list of outcomes, each a list of literals")
             outcomes = tuple(atoms.effect(o, f"{place}.outcomes[{j}]", params) for j, o in enumerate(raw_out))
         describe = r.string(spec.get("describe", name), f"{place}.describe")
+        try:
+            unknown = [n for n in placeholders(describe) if "?" + n not in params]
+        except ValueError as error:
+            raise r.fail(f"{place}.describe", str(error)) from None
+        if unknown:
+            known = ", ".join(sorted(p[1:] for p in params)) or "none"
+            raise r.fail(f"{place}.describe", f"unknown placeholder {{{unknown[0]}}} (the parameters of {action}: {known})")
         schemes.append(SchemeSpec(name, action, outcomes, describe))
     if not schemes:
         raise r.fail("schemes", "there must be at least one action scheme")
@@ -198,7 +207,7 @@ def _schemes(r: Reader, top: dict, pddl: PddlModel, robot: tuple[str, ...], atom
 
 def _goals(r: Reader, top: dict, atoms: _Atoms) -> tuple[Goal, ...]:
     goals = []
-    for name, raw in r.table(top["goals"], "goals", set(top["goals"])).items():
+    for name, raw in r.table(top["goals"], "goals", None).items():
         place = f"goals.{name}"
         literals = []
         for i, text in enumerate(r.strings(raw, place)):
@@ -216,7 +225,7 @@ def _goals(r: Reader, top: dict, atoms: _Atoms) -> tuple[Goal, ...]:
 def _states(r: Reader, top: dict, pddl: PddlModel, clock: Clock | None, atom_check: _Atoms) -> tuple[dict[str, Atoms], str | None]:
     states: dict[str, Atoms] = {}
     initial = None
-    raw_states = r.table(top["states"], "states", set(top["states"]))
+    raw_states = r.table(top["states"], "states", None)
     pending = dict(raw_states)
     while pending:
         progressed = False

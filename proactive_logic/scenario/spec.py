@@ -9,6 +9,7 @@ the first problem as one :class:`~proactive_logic.errors.InputError`.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
@@ -80,6 +81,34 @@ class Desirability:
     default: Fraction
     rules: tuple[DesRule, ...]
     table: Mapping[str, Fraction]
+
+
+_PLACEHOLDER = re.compile(r"\{\{|\}\}|\{([A-Za-z_][A-Za-z0-9_\-]*)\}|[{}]")
+
+
+def placeholders(text: str) -> list[str]:
+    """The parameter names ``text`` (a scheme's ``describe``) refers to as
+    ``{name}``; ``{{`` and ``}}`` are literal braces.  Anything else in braces
+    is a ``ValueError``: the text is never a Python format string."""
+    names = []
+    for match in _PLACEHOLDER.finditer(text):
+        token = match.group()
+        if token in ("{{", "}}"):
+            continue
+        if match.group(1) is None:
+            raise ValueError(f"a lone {token!r} (write {{{{ or }}}} for a brace, {{name}} for a parameter)")
+        names.append(match.group(1))
+    return names
+
+
+def fill(text: str, values: dict[str, str]) -> str:
+    """``text`` with each ``{name}`` replaced by ``values[name]`` (see :func:`placeholders`)."""
+    def replace(match: re.Match) -> str:
+        token = match.group()
+        if token in ("{{", "}}"):
+            return token[0]
+        return values.get(match.group(1), token) if match.group(1) is not None else token
+    return _PLACEHOLDER.sub(replace, text)
 
 
 @dataclass(frozen=True)

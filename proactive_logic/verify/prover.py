@@ -26,6 +26,7 @@ from ..model.conventions import Conventions
 from ..engines.reference import ReferenceEngine
 from ..errors import ProactiveError, SolverError
 from ..io.explicit_json import write_explicit_system
+from ..io.files import output_directory, write_atomically
 from ..model.system import ExplicitSystem
 from ..engines.smt_encoding import SmtLibEncoder
 from ..vocabulary import Outcome
@@ -269,9 +270,9 @@ def prove(theorem: Theorem, bound: int, max_lookahead: int, out_dir: Path, timeo
         cvc5_verdicts = [_verdict(a) for a in _cvc5(script, timeout)]
         cvc5_answers = [word for word, _ in cvc5_verdicts]
         if "unknown" in z3_answers + cvc5_answers:
-            out_dir.mkdir(parents=True, exist_ok=True)
+            output_directory(out_dir)
             file = out_dir / f"{theorem.name}-K{lookahead}.smt2"
-            file.write_text(script.text())
+            write_atomically(file, script.text())
             solver = "z3" if "unknown" in z3_answers else "cvc5"
             cvc5_reason = cvc5_verdicts[-1][1] if cvc5_verdicts else ""
             raise Unknown(theorem.name, solver, (reason if solver == "z3" else cvc5_reason) or "no reason given", file)
@@ -286,7 +287,7 @@ def prove(theorem: Theorem, bound: int, max_lookahead: int, out_dir: Path, timeo
             engine = ReferenceEngine(system, theorem.conventions)
             if theorem.holds(engine, "x0", lookahead):
                 raise SolverError("prove", f"{theorem.name}: the countermodel does not replay in the reference engine (a bug)")
-            out_dir.mkdir(parents=True, exist_ok=True)
+            output_directory(out_dir)
             file = out_dir / f"{theorem.name}.json"
             write_explicit_system(system, file)
             raise Refuted(theorem.name, f"{scope}, at K = {lookahead}", system, file, time.perf_counter() - start)
