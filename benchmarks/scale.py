@@ -62,12 +62,15 @@ def run(argv: list[str], cap: float, env: dict | None = None, source: Path = ROO
     return {"wall": wall, "mb": usage.ru_maxrss / 1024, "exit": os.waitstatus_to_exitcode(status), "out": out}
 
 
-def measure(argv, runs, cap, env=None, source=ROOT):
+def measure(argv, runs, cap, env=None, source=ROOT, expect=(0, 1)):
+    """``runs`` runs; a run that exits with a code outside ``expect`` stops the benchmark."""
     results = []
     for _ in range(runs):
         r = run(argv, cap, env, source)
         if r is None:
             return results, True
+        if r["exit"] not in expect:
+            raise SystemExit(f"{shlex.join(argv)} exited with {r['exit']}")
         results.append(r)
     return results, False
 
@@ -133,8 +136,8 @@ def section_startup(args, tmp, base):
         ("opps --state s2.0", ["opps", "{}", "--state", "s2.0"]),
         ("opps --all-states", ["opps", "{}", "--all-states"]),
         ("crosscheck --engines reference", ["crosscheck", "{}", "--engines", "reference"]),
-        ("check --policy eqm", ["check", "{}", "--policy", "eqm", "--start", "s0", "--property", PROPERTY]),
-        ("check --policy none", ["check", "{}", "--policy", "none", "--start", "s0", "--property", "G des >= 0"]),
+        ("check --policy eqm", ["check", "{}", "--policy", "eqm", "--state", "s0", "--property", PROPERTY]),
+        ("check --policy none", ["check", "{}", "--policy", "none", "--state", "s0", "--property", "G des >= 0"]),
     ]
     run(["opps", str(HIKING), "--state", "s0"], args.cap, cache)      # fills the cache
     for label, template in pairs:

@@ -194,3 +194,26 @@ def test_a_trace_file_with_duplicate_keys_is_refused(capsys, tmp_path):
     trace = tmp_path / "t.json"
     trace.write_text('{"format": "proactive-logic/trace@1", "format": "proactive-logic/trace@1", "steps": []}')
     assert "duplicate key" in one_line_error(capsys, ["graph", HIKING, "--trace", trace, "-o", tmp_path / "g.svg"])
+
+
+# D6 names are not math text
+def test_a_dollar_name_is_drawn_as_written(capsys, tmp_path):
+    system = tmp_path / "s.json"
+    system.write_text('{"format": "proactive-logic/explicit-system@1", "states": {"$\\\\frac$": {"des": "1"},'
+                      ' "b": {"des": "0"}}, "free_run": {"$\\\\frac$": ["b"]}}')
+    out = tmp_path / "g.svg"
+    assert run(capsys, ["graph", system, "--state", "$\\frac$", "-o", out])[0] == 0
+    assert "$\\frac$" in out.read_text()
+
+
+# D15 the trace's choices are the policy's
+def test_an_edited_action_in_a_trace_is_refused(capsys, tmp_path):
+    import json
+
+    trace = tmp_path / "t.json"
+    assert run(capsys, ["check", HIKING, "--policy", "none", "--property", "G !outside(user)", "--trace-out", trace])[0] == 1
+    assert run(capsys, ["graph", HIKING, "--trace", trace, "-o", tmp_path / "g.svg"])[0] == 0
+    data = json.loads(trace.read_text())
+    data["steps"][0]["enacted"] = "warn"
+    trace.write_text(json.dumps(data))
+    assert "steps[0].enacted" in one_line_error(capsys, ["graph", HIKING, "--trace", trace, "-o", tmp_path / "h.svg"])

@@ -8,7 +8,7 @@ import sys
 from typing import Sequence
 
 from ..errors import ExitCode, InputError, ModelError, ProactiveError, one_line
-from ..io.files import begin_command
+from ..io.files import begin_command, end_command
 from .arguments import build_parser
 
 FLAGS = {"state": "--state", "policy": "--policy", "lookahead": "--lookahead", "length": "--length",
@@ -29,6 +29,13 @@ def _as_given(error: ProactiveError) -> ProactiveError:
 
 def main(argv: Sequence[str] | None = None) -> int:
     begin_command()
+    try:
+        return _main(argv)
+    finally:
+        end_command()
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)

@@ -32,6 +32,8 @@ from .posterior import cost_difference_recognition
 from .recognition import recognize
 
 _TOKEN = re.compile(r"\(|\)|[^\s()]+")
+MAX_GOALS = 500
+"""The most goals a goals file may list."""
 MAX_NESTING = 32
 """The deepest parentheses of a goal or an observation (a goal is a conjunction of literals)."""
 
@@ -108,6 +110,8 @@ def read_goals(path: str | Path, pddl: PddlModel) -> tuple[Goal, ...]:
             raise InputError(str(path), f"line {number}", f"goal {name} is already on line {seen[name]}")
         seen[name] = number
         goals.append(Goal(name, tuple(literals)))
+        if len(goals) > MAX_GOALS:
+            raise InputError(str(path), f"line {number}", f"more than {MAX_GOALS} goals (each is one planner search per state)")
     if not goals:
         raise InputError(str(path), None, "no goals")
     return tuple(goals)

@@ -77,16 +77,28 @@ def read_text(path: Path | str) -> str:
 
 _INPUTS: set[tuple[int, int]] = set()
 _OUTPUTS: dict[tuple[int, int], str] = {}
+_COMMAND = [False]
 
 
 def begin_command() -> None:
-    """Forget the inputs and outputs of the previous command (``main`` calls it)."""
+    """A command starts (``main`` calls it): from now until :func:`end_command`
+    its inputs and outputs are remembered, and no output may replace one of
+    them.  Outside a command (the Python API) nothing is remembered."""
     _INPUTS.clear()
     _OUTPUTS.clear()
+    _COMMAND[0] = True
+
+
+def end_command() -> None:
+    _INPUTS.clear()
+    _OUTPUTS.clear()
+    _COMMAND[0] = False
 
 
 def note_input(path: Path | str) -> None:
     """Remember that this command reads ``path``: no output may replace it."""
+    if not _COMMAND[0]:
+        return
     try:
         info = os.stat(path)
     except (OSError, ValueError):
@@ -154,8 +166,9 @@ def write_atomically(path: Path | str, text: str | bytes) -> None:
         with os.fdopen(fd, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8"})) as handle:
             handle.write(text)
         os.replace(tmp, path)
-        written = os.stat(path)
-        _OUTPUTS[(written.st_dev, written.st_ino)] = str(given)
+        if _COMMAND[0]:
+            written = os.stat(path)
+            _OUTPUTS[(written.st_dev, written.st_ino)] = str(given)
     except BaseException as error:
         try:
             os.unlink(tmp)

@@ -4,7 +4,9 @@ matplotlib is used without pyplot (a ``Figure`` of its own, no global state,
 no display), so pictures render the same in a terminal, a notebook or CI, on
 a machine with no system graphics packages: its wheels bring their own
 FreeType and Agg rasteriser.  SVG keeps text as text (``svg.fonttype =
-none``), so the states' names can be searched in the file.
+none``), so the states' names can be searched in the file.  Every text is
+drawn with ``parse_math=False``: a name with ``$...$`` is drawn as written,
+never read by matplotlib's math-text parser.
 """
 
 from __future__ import annotations
@@ -56,11 +58,11 @@ def render(scene: Scene, fmt: str) -> bytes:
         ax.set_xlim(-0.3, width - 1.2)
         ax.set_ylim(-0.3, total_h + 0.9)
         ax.axis("off")
-        ax.set_title(scene.title, fontsize=11, loc="left")
+        ax.set_title(scene.title, parse_math=False, fontsize=11, loc="left")
         for i, layer in enumerate(scene.layers):
             if layer:
                 ax.text(i * (BOX_W + GAP_X) + BOX_W / 2, total_h + 0.55, f"{scene.layer_title} = {layer[0].layer}",
-                        ha="center", fontsize=9, color="#555555")
+                        ha="center", parse_math=False, fontsize=9, color="#555555")
         for n in scene.nodes:
             x, y = pos[n.key]
             h = heights[n.key]
@@ -68,10 +70,10 @@ def render(scene: Scene, fmt: str) -> bytes:
                                         facecolor=des_colour(n.des), edgecolor=OVERLAY_COLOUR if n.overlaid else "#444444",
                                         linewidth=2.4 if n.overlaid else 0.8, zorder=2))
             top = y + h / 2 - LINE_H * 0.9
-            ax.text(x + 0.1, top, n.name, fontsize=9, fontweight="bold", va="center", zorder=3)
-            ax.text(x + BOX_W - 0.1, top, f"Des {format_decimal(n.des)}", fontsize=8, ha="right", va="center", zorder=3)
+            ax.text(x + 0.1, top, n.name, parse_math=False, fontsize=9, fontweight="bold", va="center", zorder=3)
+            ax.text(x + BOX_W - 0.1, top, f"Des {format_decimal(n.des)}", parse_math=False, fontsize=8, ha="right", va="center", zorder=3)
             for j, line in enumerate(_lines(n)):
-                ax.text(x + 0.1, top - (j + 1) * LINE_H, line, fontsize=7, va="center", zorder=3)
+                ax.text(x + 0.1, top - (j + 1) * LINE_H, line, parse_math=False, fontsize=7, va="center", zorder=3)
         for e in scene.edges:
             (x1, y1), (x2, y2) = pos[e.source], pos[e.target]
             colour = {"free": FREE_COLOUR, "overlay": OVERLAY_COLOUR, "robot": ROBOT_COLOUR}[e.kind]
@@ -94,7 +96,7 @@ def render(scene: Scene, fmt: str) -> bytes:
             if e.label:
                 mx, my = (start[0] + end[0]) / 2 + (0.45 if x1 == x2 and e.source != e.target else 0), \
                     (start[1] + end[1]) / 2 + (0.45 if e.source == e.target else 0)
-                ax.text(mx, my, textwrap.fill(e.label, 24), fontsize=7, color=colour, ha="center", va="center", zorder=5,
+                ax.text(mx, my, textwrap.fill(e.label, 24), parse_math=False, fontsize=7, color=colour, ha="center", va="center", zorder=5,
                         bbox=dict(boxstyle="round,pad=0.15", facecolor="white", edgecolor=colour, linewidth=0.6))
         cmap = LinearSegmentedColormap.from_list("des", [tuple(c / 255 for c in rgb) for rgb in COLOURS])
         bar = fig.add_axes((0.9, 0.25, 0.02, 0.5))
@@ -103,7 +105,7 @@ def render(scene: Scene, fmt: str) -> bytes:
         bar.set_xticks([])
         bar.yaxis.tick_right()
         bar.set_yticks([0, 0.5, 1], ["0", "0.5", "1"], fontsize=8)
-        bar.set_title("Des", fontsize=9)
+        bar.set_title("Des", parse_math=False, fontsize=9)
         handles = [Line2D([], [], color=FREE_COLOUR, label="free-run")]
         if scene.overlay:
             handles.append(Line2D([], [], color=OVERLAY_COLOUR, linewidth=2, label="run / trace"))
@@ -111,7 +113,7 @@ def render(scene: Scene, fmt: str) -> bytes:
             handles.append(Line2D([], [], color=ROBOT_COLOUR, linewidth=2, linestyle="--", label="robot's action"))
         fig.legend(handles=handles, loc="lower right", fontsize=8, frameon=False)
         if scene.overlay:
-            fig.text(0.02, 0.005, scene.overlay, fontsize=8, color=OVERLAY_COLOUR)
+            fig.text(0.02, 0.005, scene.overlay, parse_math=False, fontsize=8, color=OVERLAY_COLOUR)
         out = io.BytesIO()
         fig.savefig(out, format=fmt, dpi=110, metadata={"Date": None} if fmt == "svg" else None)
     return out.getvalue()

@@ -217,6 +217,7 @@ def trace_overlay(path: Path | str, system: DynamicSystem) -> tuple[list[Overlay
             label += " (not heeded)"
         labels.append(label)
     _check_links(system, steps, states, outcomes, file)
+    _check_choices(system, data, steps, states, file)
     overlay = [OverlayStep(s, r, states[i + 1] if i + 1 < len(states) else None, labels[i])
                for i, (s, r) in enumerate(zip(states, outcomes))]
     title = (f"counterexample trace, policy {data.get('policy', '?')}, K = {data.get('lookahead', '?')}: "
@@ -244,6 +245,32 @@ def _check_links(system, steps: list, states: list, outcomes: list, file: str) -
                 raise InputError(file, f"steps[{i + 1}]", f"not a free-run successor of the state step {i} left")
     except ModelError as error:
         raise InputError(file, f"steps[{i}].atoms", error.problem) from None
+
+
+def _check_choices(system, data: dict, steps: list, states: list, file: str) -> None:
+    """Every step's ``enacted`` is what the trace's policy enacts at its state
+    (the closed loop decides again, with the trace's policy and K): an edited
+    action is refused as an edited state is."""
+    from ..loop.closed_loop import ClosedLoop, Policy
+    from ..pipeline.decision import Pipeline
+    from ..errors import ModelError
+
+    name, lookahead = data.get("policy"), data.get("lookahead")
+    if not isinstance(lookahead, int) or isinstance(lookahead, bool):
+        raise InputError(file, "lookahead", f"expected a whole number, got {lookahead!r}")
+    try:
+        policy = Policy(name, lookahead)
+        scenario = getattr(system, "scenario", None)
+        pipeline = Pipeline(scenario, system) if scenario is not None and policy.uses_hirr else None
+        loop = ClosedLoop(system, policy, pipeline=pipeline, ignorable=scenario.ignorable if scenario else ())
+        for i, s in enumerate(states):
+            enacted = steps[i].get("enacted")
+            expected = loop.turn(s).enacted
+            if enacted != expected:
+                raise InputError(file, f"steps[{i}].enacted", f"policy {policy.name} with K = {lookahead} enacts "
+                                                             f"{expected or 'nothing'} here, not {enacted!r}")
+    except ModelError as error:
+        raise InputError.from_model(file, error) from None
 
 
 def _results(system, action, state) -> frozenset:
