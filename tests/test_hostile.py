@@ -176,12 +176,16 @@ def test_a_symlink_output_writes_its_target_and_a_fifo_is_refused(capsys, tmp_pa
 # D13 signals
 @pytest.mark.parametrize("sig, code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
 def test_a_signal_ends_a_command_with_its_exit_code_and_no_traceback(tmp_path, sig, code):
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from generate_scenario import generate
+
+    directory = generate(tmp_path / "g20", 20)
     env = dict(os.environ, PROACTIVE_CACHE_DIR="off")
-    # Fast Downward's process per plan: about 20 s, with a planner process to stop
-    process = subprocess.Popen([sys.executable, "-m", "proactive_logic", "check", str(HIKING), "--all",
-                                "--planner", "fast-downward-opt"],
+    # the integrated policy on 20 objects: over a minute of planning and EqM in this process
+    process = subprocess.Popen([sys.executable, "-m", "proactive_logic", "check", str(directory), "--policy", "integrated",
+                                "--property", "G des >= 0"],
                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env, cwd=tmp_path)
-    time.sleep(4)
+    time.sleep(5)
     process.send_signal(sig)
     _, err = process.communicate(timeout=30)
     assert process.returncode == code, err
