@@ -184,7 +184,10 @@ def test_a_signal_ends_a_command_with_its_exit_code_and_no_traceback(tmp_path, s
     # the integrated policy on 20 objects: over a minute of planning and EqM in this process
     process = subprocess.Popen([sys.executable, "-m", "proactive_logic", "check", str(directory), "--policy", "integrated",
                                 "--property", "G des >= 0"],
-                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env, cwd=tmp_path)
+                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env, cwd=tmp_path,
+                               # a job started in the background inherits SIGINT ignored (as a shell's `&` does):
+                               # give the command the disposition a terminal gives it
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     time.sleep(5)
     process.send_signal(sig)
     _, err = process.communicate(timeout=30)
