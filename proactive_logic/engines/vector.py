@@ -50,6 +50,19 @@ _INT64_SAFE = 2**62
 _MAX_B, _MIN_B, _MAX_M, _MIN_M = range(4)
 
 
+def _combine_rows(parts: list) -> np.ndarray:
+    """The rows of several ``agg`` tables combined: max of the max rows, min of the min rows."""
+    if len(parts) == 1:
+        return parts[0]
+    stacked = np.stack(parts)
+    found = np.empty_like(parts[0])
+    found[_MAX_B] = stacked[:, _MAX_B].max(axis=0)
+    found[_MIN_B] = stacked[:, _MIN_B].min(axis=0)
+    found[_MAX_M] = stacked[:, _MAX_M].max(axis=0)
+    found[_MIN_M] = stacked[:, _MIN_M].min(axis=0)
+    return found
+
+
 class VectorEngine:
     """EqM on any :class:`DynamicSystem`, per state for all actions (see the module text)."""
 
@@ -110,52 +123,36 @@ class VectorEngine:
             found = self._level0[state] = np.stack((b, b, m, m))
         return found
 
+    def _over_future(self, memo: dict, state: StateKey, k: int, at_state, combine):
+        """``combine`` of the parts ``at_state(x)`` over ``F^k(state)``, by recursion on
+        k through the successors (the module text), memoised in ``memo``; ``None``
+        when ``F^k(state)`` is empty."""
+        if k == 0:
+            return at_state(state)
+        key = (state, k)
+        if key in memo:
+            return memo[key]
+        parts = [p for y in self._successors(state)
+                 if (p := self._over_future(memo, y, k - 1, at_state, combine)) is not None]
+        found = memo[key] = combine(parts) if parts else None
+        return found
+
     def _aggregates(self, state: StateKey, k: int) -> np.ndarray | None:
         """Rows max/min of ``Bnf(., x, 0)`` and of ``min(1 - Des(x), Bnf(., x, 0))``
         over ``F^k(state)``; ``None`` when ``F^k(state)`` is empty."""
-        if k == 0:
-            return self._bnf0(state)
-        key = (state, k)
-        if key in self._agg:
-            return self._agg[key]
-        parts = [p for y in self._successors(state) if (p := self._aggregates(y, k - 1)) is not None]
-        found = None
-        if parts:
-            stacked = np.stack(parts) if len(parts) > 1 else None
-            if stacked is None:
-                found = parts[0]
-            else:
-                found = np.empty_like(parts[0])
-                found[_MAX_B] = stacked[:, _MAX_B].max(axis=0)
-                found[_MIN_B] = stacked[:, _MIN_B].min(axis=0)
-                found[_MAX_M] = stacked[:, _MAX_M].max(axis=0)
-                found[_MIN_M] = stacked[:, _MIN_M].min(axis=0)
-        self._agg[key] = found
-        return found
+        return self._over_future(self._agg, state, k, self._bnf0, _combine_rows)
 
     def _undesirability(self, state: StateKey, k: int) -> tuple[int, int] | None:
         """(max, min) of ``1 - Des`` over ``F^k(state)``; ``None`` when it is empty."""
-        if k == 0:
-            u = self.denominator - self._des(state)
+        def at(x):
+            u = self.denominator - self._des(x)
             return u, u
-        key = (state, k)
-        if key in self._undes:
-            return self._undes[key]
-        parts = [p for y in self._successors(state) if (p := self._undesirability(y, k - 1)) is not None]
-        found = (max(p[0] for p in parts), min(p[1] for p in parts)) if parts else None
-        self._undes[key] = found
-        return found
+        return self._over_future(self._undes, state, k, at,
+                                 lambda parts: (max(p[0] for p in parts), min(p[1] for p in parts)))
 
     def _min_des_of_future(self, state: StateKey, k: int) -> int | None:
         """``min Des`` over ``F^k(state)``; ``None`` when it is empty."""
-        if k == 0:
-            return self._des(state)
-        key = (state, k)
-        if key in self._min_des:
-            return self._min_des[key]
-        parts = [p for y in self._successors(state) if (p := self._min_des_of_future(y, k - 1)) is not None]
-        found = self._min_des[key] = min(parts) if parts else None
-        return found
+        return self._over_future(self._min_des, state, k, self._des, min)
 
     def _benefits(self, state: StateKey, k: int) -> np.ndarray:
         """``Bnf(., state, k)`` for every action, ``k >= 1``."""

@@ -43,7 +43,7 @@ class _Number(str):
 def _loads(text: str, file: str) -> Any:
     try:
         return json.loads(
-            text, parse_float=_Number, parse_int=_Number, parse_constant=_reject_constant, object_pairs_hook=_no_duplicates
+            text, parse_float=_Number, parse_int=_Number, parse_constant=_reject_constant, object_pairs_hook=refuse_duplicate_keys
         )
     except json.JSONDecodeError as error:
         raise InputError(file, f"line {error.lineno} column {error.colno}", f"malformed JSON: {error.msg}") from None
@@ -55,10 +55,6 @@ def _loads(text: str, file: str) -> Any:
 
 def refuse_duplicate_keys(pairs: list[tuple[str, Any]]) -> dict:
     """``json``'s ``object_pairs_hook`` for every JSON input: ``ValueError`` on a duplicate key."""
-    return _no_duplicates(pairs)
-
-
-def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict:
     result = dict(pairs)
     if len(result) != len(pairs):
         seen: set = set()

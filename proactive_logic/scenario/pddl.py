@@ -152,10 +152,14 @@ class PddlModel:
         note_input(problem)
         if not (Path(domain).is_file() and Path(problem).is_file()):
             return cls(domain, problem)  # the constructor says what is wrong with the files
+
+        def texts() -> tuple[bytes, bytes]:
+            return Path(domain).read_bytes(), Path(problem).read_bytes()
+
         try:
+            first = texts()     # read once: the key here and the cache's key are of these bytes
             key = (str(Path(domain).resolve()), str(Path(problem).resolve()),
-                   hashlib.sha256(Path(domain).read_bytes()).hexdigest(),
-                   hashlib.sha256(Path(problem).read_bytes()).hexdigest())
+                   hashlib.sha256(first[0]).hexdigest(), hashlib.sha256(first[1]).hexdigest())
         except OSError:
             return cls(domain, problem)  # the constructor says what is wrong with the files
         found = _LOADED.get(key)
@@ -163,13 +167,6 @@ class PddlModel:
             def build() -> PddlData:
                 return cls(domain, problem).data
 
-            def texts() -> tuple[bytes, bytes]:
-                return Path(domain).read_bytes(), Path(problem).read_bytes()
-
-            try:
-                first = texts()
-            except OSError:
-                return cls(domain, problem)
             found = _LOADED[key] = cls(domain, problem, cached(*first, build, texts))
             while len(_LOADED) > 16:
                 _LOADED.pop(next(iter(_LOADED)))
