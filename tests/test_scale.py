@@ -330,3 +330,23 @@ def test_a_file_changed_while_it_was_read_is_not_cached(tmp_path, monkeypatch):
     built = object()
     assert pddl_data.cached(b"domain", b"problem", lambda: built, lambda: (b"domain, edited", b"problem")) is built
     assert not (tmp_path / "cache").exists() or not list((tmp_path / "cache").iterdir())
+
+
+def test_the_light_environment_reads_pddl_as_unified_plannings_own(tmp_path):
+    """What a scenario takes from PDDL read in the light environment (or, where that
+    reader fails -- action costs: unified-planning's metric wants its global environment --
+    in the full one) is what unified-planning's own environment gives, on every example
+    and on generated IPC-style domains (type hierarchies, constants, costs)."""
+    from unified_planning.io import PDDLReader
+
+    import ipc_instances
+    from proactive_logic.scenario.pddl import PddlModel, _type_name
+    from proactive_logic.scenario.pddl_data import action_costs, from_problem
+
+    pairs = [(d / "domain.pddl", d / "problem.pddl") for d in sorted((ROOT / "examples").iterdir())
+             if (d / "domain.pddl").exists()]
+    pairs += [(i.domain, i.problem) for i in ipc_instances.generate(tmp_path, small_only=True)]
+    assert len(pairs) >= 7
+    for domain, problem in pairs:
+        full = PDDLReader().parse_problem(str(domain), str(problem))
+        assert PddlModel(domain, problem).data == from_problem(full, _type_name, action_costs(full, str(domain))), domain
