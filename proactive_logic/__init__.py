@@ -3,26 +3,45 @@
 The most used names::
 
     from proactive_logic import load, ReferenceEngine, ExplicitSystem, Opportunity
+
+They are imported when first used (PEP 562), so that importing the package,
+as the ``proactive`` command does before it installs its signal handlers,
+costs next to nothing: Ctrl-C at any moment of a command's start is acted on.
 """
+
+from __future__ import annotations
+
+import importlib
 
 __version__ = "0.1.0"
 
-from .scenario.builder import ScenarioBuilder  # noqa: E402
-from .model.conventions import DEFAULT, Conventions, DeadEnd  # noqa: E402
-from .model.opportunity import Evaluation, Opportunity, choose
-from .engines.reference import ReferenceEngine  # noqa: E402
-from .errors import ExitCode, InputError, ModelError, ProactiveError  # noqa: E402
-from .io.explicit_json import read_explicit_system, write_explicit_system  # noqa: E402
-from .scenario.loading import builtin_scenario, load  # noqa: E402
-from .model.system import DynamicSystem, ExplicitState, ExplicitSystem, Goal, Literal  # noqa: E402
-from .scenario.reading import read_scenario  # noqa: E402
-from .scenario.spec import Scenario  # noqa: E402
-from .scenario.system import ScenarioSystem
-from .model.slice import explicit_slice  # noqa: E402
+_WHERE = {
+    "ScenarioBuilder": ".scenario.builder",
+    "DEFAULT": ".model.conventions", "Conventions": ".model.conventions", "DeadEnd": ".model.conventions",
+    "Evaluation": ".model.opportunity", "Opportunity": ".model.opportunity", "choose": ".model.opportunity",
+    "ReferenceEngine": ".engines.reference",
+    "ExitCode": ".errors", "InputError": ".errors", "ModelError": ".errors", "ProactiveError": ".errors",
+    "read_explicit_system": ".io.explicit_json", "write_explicit_system": ".io.explicit_json",
+    "builtin_scenario": ".scenario.loading", "load": ".scenario.loading",
+    "DynamicSystem": ".model.system", "ExplicitState": ".model.system", "ExplicitSystem": ".model.system",
+    "Goal": ".model.system", "Literal": ".model.system",
+    "read_scenario": ".scenario.reading",
+    "Scenario": ".scenario.spec",
+    "ScenarioSystem": ".scenario.system",
+    "explicit_slice": ".model.slice",
+}
 
-__all__ = [
-    "DEFAULT", "Conventions", "DeadEnd", "Evaluation", "Opportunity", "ReferenceEngine", "choose",
-    "ExitCode", "InputError", "ModelError", "ProactiveError", "read_explicit_system", "write_explicit_system",
-    "builtin_scenario", "load", "DynamicSystem", "ExplicitState", "ExplicitSystem", "Goal", "Literal",
-    "Scenario", "read_scenario", "ScenarioSystem", "explicit_slice", "ScenarioBuilder",
-]
+__all__ = list(_WHERE)
+
+
+def __getattr__(name: str):
+    where = _WHERE.get(name)
+    if where is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(where, __name__), name)
+    globals()[name] = value  # imported once
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_WHERE))

@@ -13,7 +13,9 @@ from __future__ import annotations
 import sys
 import threading
 import time
-from typing import TextIO
+from typing import Callable, Iterable, Iterator, TextIO, TypeVar
+
+T = TypeVar("T")
 
 WIDTH = 28
 LINE = 100
@@ -46,6 +48,17 @@ class Progress:
             self._thread = threading.Thread(target=self._ticker, daemon=True)
             self._thread.start()
         return self
+
+    @staticmethod
+    def each_of(progress: "Progress | None", items: Iterable[T], name: Callable[[T], str]) -> Iterator[T]:
+        """The items in order, ``progress`` (if any) naming the one being worked on
+        and counting it done when the next is asked for."""
+        for item in items:
+            if progress is not None:
+                progress.working_on(name(item))
+            yield item
+            if progress is not None:
+                progress.advance()
 
     def working_on(self, note: str) -> None:
         """Name the item now in progress."""

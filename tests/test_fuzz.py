@@ -4,9 +4,15 @@ and tiny numbers), run through ``main()``.  Every case must end with a
 documented exit code other than 70, exactly one stderr line when the input
 is refused (exit 2), no traceback, and no change to any file.
 
-``PROACTIVE_FUZZ_EXAMPLES`` sets the examples per input kind: the default
-(the CI profile) is 500 for each of the four kinds, 2,000 cases; the long
-profile is ``PROACTIVE_FUZZ_EXAMPLES=5000`` (20,000 cases).
+Every input kind is mutated: explicit-system JSON, scenario.toml, the
+scenario's PDDL domain and problem, goals and observations files,
+properties.toml, trace files, formulas and the command line's numbers.
+
+``PROACTIVE_FUZZ_EXAMPLES`` sets the scale: each kind runs that many
+examples times its weight (:data:`WEIGHTS`: fewer of the kinds whose cases
+are slow, such as PDDL, which unified-planning parses in about 0.25 s).  The
+default (the CI profile) is 250, 2,025 cases; the long profile is
+``PROACTIVE_FUZZ_EXAMPLES=2500`` (20,250 cases).
 """
 
 from __future__ import annotations
@@ -23,7 +29,8 @@ from proactive_logic.errors import ExitCode
 
 ROOT = Path(__file__).resolve().parent.parent
 HIKING = ROOT / "examples" / "hiking"
-EXAMPLES = int(os.environ.get("PROACTIVE_FUZZ_EXAMPLES", 500))
+BREAKFAST = ROOT / "examples" / "breakfast"
+EXAMPLES = int(os.environ.get("PROACTIVE_FUZZ_EXAMPLES", 250))
 DOCUMENTED = {int(c) for c in ExitCode} - {int(ExitCode.INTERNAL)}
 
 AWKWARD = [b"\x00", b"\n", b"\r", b"\t", b"\x7f", b"\xff", b"\xc3\xa9", "\u2028".encode(), b'"', b"'", b"\\", b"{", b"}",
@@ -69,9 +76,14 @@ def one_case(capsys, directory: Path, argv: list) -> None:
     assert snapshot(directory) == before
 
 
-FUZZ = settings(max_examples=EXAMPLES, deadline=None, derandomize=True,
-                suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow,
-                                       HealthCheck.data_too_large])
+WEIGHTS = {"explicit": 1.2, "scenario": 1.2, "goals": 1.2, "formulas": 1.2, "observations": 1.1, "traces": 1.1,
+           "properties": 0.4, "numbers": 0.6, "pddl": 0.1}
+
+
+def fuzz(kind: str):
+    return settings(max_examples=max(1, round(EXAMPLES * WEIGHTS[kind])), deadline=None, derandomize=True,
+                    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow,
+                                           HealthCheck.data_too_large])
 
 
 @pytest.fixture(scope="module")
@@ -80,10 +92,12 @@ def workspace(tmp_path_factory):
     shutil.copytree(HIKING, root / "hiking")
     assert main(["export", str(HIKING), "-o", str(root / "hiking.json")]) == 0
     (root / "goals.txt").write_text("(gathered hat)\n(and (gathered dog) (outside user))\n(not (breakfast user))\n")
+    trace = root / "trace.json"
+    assert main(["check", str(HIKING), "--policy", "eqm", "--property", "G !outside(user)", "--trace-out", str(trace)]) == 1
     return root
 
 
-@FUZZ
+@fuzz("explicit")
 @given(data=st.data())
 def test_mutated_explicit_systems(capsys, workspace, data):
     original = (workspace / "hiking.json").read_bytes()
@@ -92,7 +106,7 @@ def test_mutated_explicit_systems(capsys, workspace, data):
     one_case(capsys, workspace / "hiking", ["opps", case, "--state", "s2.0", "--json"])
 
 
-@FUZZ
+@fuzz("scenario")
 @given(data=st.data())
 def test_mutated_scenario_files(capsys, workspace, data):
     original = (HIKING / "scenario.toml").read_bytes()
@@ -105,7 +119,7 @@ def test_mutated_scenario_files(capsys, workspace, data):
     one_case(capsys, workspace / "hiking", ["opps", case, "--state", "s0"])
 
 
-@FUZZ
+@fuzz("goals")
 @given(data=st.data())
 def test_mutated_goal_files(capsys, workspace, data):
     original = (workspace / "goals.txt").read_bytes()
@@ -115,10 +129,79 @@ def test_mutated_goal_files(capsys, workspace, data):
                                             "--problem", HIKING / "problem.pddl", "--goals", case])
 
 
-@FUZZ
+@fuzz("formulas")
 @given(data=st.data())
 def test_mutated_formulas(capsys, workspace, data):
     formula = data.draw(mutated(b"G (outside(user) & current_weather(hail) -> warned(user)) & F des >= 0.5"))
     text = formula.decode("utf-8", errors="replace").replace("\x00", "")
     one_case(capsys, workspace / "hiking", ["check", workspace / "hiking.json", "--policy", "none", "--state", "s0",
                                             "--property", text])
+
+
+@fuzz("pddl")
+@given(data=st.data(), name=st.sampled_from(["domain.pddl", "problem.pddl"]))
+def test_mutated_pddl(capsys, workspace, data, name):
+    case = workspace / "case-pddl"
+    if not case.exists():
+        shutil.copytree(HIKING, case)
+    for kept in ("domain.pddl", "problem.pddl"):
+        shutil.copy(HIKING / kept, case / kept)
+    (case / name).write_bytes(data.draw(mutated((HIKING / name).read_bytes())))
+    cache = os.environ.get("PROACTIVE_CACHE_DIR")
+    os.environ["PROACTIVE_CACHE_DIR"] = "off"  # every case is read, none is kept
+    try:
+        one_case(capsys, workspace / "hiking", ["opps", case, "--state", "s0"])
+    finally:
+        os.environ["PROACTIVE_CACHE_DIR"] = cache if cache is not None else "off"
+
+
+@fuzz("observations")
+@given(data=st.data())
+def test_mutated_observations(capsys, workspace, data):
+    case = workspace / "case-observations.txt"
+    case.write_bytes(data.draw(mutated((BREAKFAST / "observations.txt").read_bytes())))
+    method = data.draw(st.sampled_from(["shortest-plan", "cost-difference"]))
+    one_case(capsys, workspace / "hiking", ["recognize", "--domain", BREAKFAST / "domain.pddl", "--problem",
+                                            BREAKFAST / "problem.pddl", "--goals", BREAKFAST / "goals.txt",
+                                            "--observations", case, "--method", method])
+
+
+@fuzz("properties")
+@given(data=st.data())
+def test_mutated_properties_files(capsys, workspace, data):
+    case = workspace / "case-properties.toml"
+    case.write_bytes(data.draw(mutated((HIKING / "properties.toml").read_bytes())))
+    policy = data.draw(st.sampled_from(["none", "eqm"]))
+    one_case(capsys, workspace / "hiking", ["check", workspace / "hiking", "--all", "--properties", case,
+                                            "--policy", policy])
+
+
+@fuzz("traces")
+@given(data=st.data())
+def test_mutated_traces(capsys, workspace, data):
+    case = workspace / "case-trace.json"
+    case.write_bytes(data.draw(mutated((workspace / "trace.json").read_bytes())))
+    one_case(capsys, workspace / "hiking", ["graph", workspace / "hiking", "--trace", case,
+                                            "-o", workspace / "case-trace.dot"])
+
+
+NUMBERS = st.one_of(st.integers(-10**30, 10**30).map(str), st.floats(allow_nan=True, allow_infinity=True).map(repr),
+                    st.sampled_from(["", " ", "0", "-0", "1e999", "nan", "inf", "-inf", "0x10", "1_000", "\u0661",
+                                     "١", "2.", ".5", "1/2", "10001", "100001", "2147483648", "9" * 400]))
+OPTIONS = {"opps": ["-K", "--solver-timeout"], "check": ["-K", "-H", "--solver-timeout", "--planner-timeout"],
+           "recognize": ["--beta", "--planner-timeout"], "prove": ["--bound", "-K", "--solver-timeout"]}
+
+
+@fuzz("numbers")
+@given(data=st.data())
+def test_command_line_numbers(capsys, workspace, data):
+    command = data.draw(st.sampled_from(sorted(OPTIONS)))
+    option = data.draw(st.sampled_from(OPTIONS[command]))
+    value = data.draw(NUMBERS)
+    argv = {"opps": ["opps", workspace / "hiking.json", "--state", "s2.0"],
+            "check": ["check", workspace / "hiking", "--policy", "none", "--property", "G des >= 0"],
+            "recognize": ["recognize", "--domain", BREAKFAST / "domain.pddl", "--problem", BREAKFAST / "problem.pddl",
+                          "--goals", BREAKFAST / "goals.txt", "--observations", BREAKFAST / "observations.txt",
+                          "--method", "cost-difference"],
+            "prove": ["prove", "--list"]}[command]
+    one_case(capsys, workspace / "hiking", [*argv, option, value])

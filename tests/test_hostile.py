@@ -224,3 +224,23 @@ def test_an_edited_action_in_a_trace_is_refused(capsys, tmp_path):
     data["steps"][0]["enacted"] = "warn"
     trace.write_text(json.dumps(data))
     assert "steps[0].enacted" in one_line_error(capsys, ["graph", HIKING, "--trace", trace, "-o", tmp_path / "h.svg"])
+
+
+# found by the fuzz suite: beta * Delta beyond decimal's exponent range
+@pytest.mark.parametrize("priors", [False, True])
+def test_a_huge_beta_is_a_posterior_not_an_overflow(capsys, tmp_path, priors):
+    import json
+
+    breakfast = ROOT / "examples" / "breakfast"
+    argv = ["recognize", "--domain", breakfast / "domain.pddl", "--problem", breakfast / "problem.pddl",
+            "--goals", breakfast / "goals.txt", "--observations", breakfast / "observations.txt",
+            "--method", "cost-difference", "--json", "--beta", "1151293"]
+    if priors:
+        goals = [line for line in (breakfast / "goals.txt").read_text().splitlines() if line.strip() and not line.startswith(";")]
+        (tmp_path / "priors.txt").write_text("".join(f"{p} {g}\n" for p, g in zip(["1/2", "1/4", "1/4"], goals)))
+        argv += ["--priors", tmp_path / "priors.txt"]
+    assert main([str(a) for a in argv]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["intention"] == "(made_breakfast)"
+    assert result["posterior"]["(made_breakfast)"] == "1.000000000000"
+    assert set(result["posterior"].values()) == {"1.000000000000", "0.000000000000"}

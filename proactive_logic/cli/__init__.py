@@ -11,9 +11,10 @@ line and no traceback.
 
 from __future__ import annotations
 
+import os
 import signal
 import sys
-from typing import Sequence
+from collections.abc import Sequence
 
 
 class Terminated(KeyboardInterrupt):
@@ -32,15 +33,46 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ValueError:          # not the main thread: leave signals to the caller
         pass
     try:
+        if argv is None:                # the process's own command line: it ends with the command
+            from .. import interruptible
+
+            interruptible.end_process_on_interrupt()
         from .main import main as run
 
-        return run(argv)
+        code = run(argv)
     except KeyboardInterrupt as interrupt:      # only before the command's own handler is reached
         terminated = isinstance(interrupt, Terminated)
         print(f"proactive: {'terminated' if terminated else 'interrupted'}", file=sys.stderr)
         from ..errors import ExitCode
 
-        return int(ExitCode.TERMINATED if terminated else ExitCode.INTERRUPTED)
+        code = int(ExitCode.TERMINATED if terminated else ExitCode.INTERRUPTED)
+    if argv is None:
+        _forget_caught_interrupt()
+        _end_if_left_behind(code)
+    return code
+
+
+def _forget_caught_interrupt() -> None:
+    """Clear CPython's "unhandled KeyboardInterrupt" mark.  A Ctrl-C that lands in
+    code run from a string (``exec(text)``, as ``dataclasses`` does while a module
+    is imported) sets the mark even when the interrupt is caught, and the process
+    then ends by SIGINT instead of with the exit code; running a string again
+    clears it (CPython 3.11-3.13, ``run_eval_code_obj``)."""
+    exec("pass")
+
+
+def _end_if_left_behind(code: int) -> None:
+    """End the process now when an interrupted solver call still runs (see
+    :mod:`proactive_logic.interruptible`): its output flushed, nothing else to do."""
+    from .. import interruptible
+
+    if interruptible.left_behind():
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except (OSError, ValueError):
+                pass
+        os._exit(code)
 
 
 def __getattr__(name: str):

@@ -204,7 +204,7 @@ class AspEngine:
             for program in programs:
                 ctl.load(str(encoding(program)))
             ctl.add("base", [], facts)
-            ctl.ground([("base", [])])
+            clingo_run.ground(ctl, [("base", [])])
         except RuntimeError as error:
             raise clingo_run.grounding_failed(engine, messages, error) from None
         models: list = []

@@ -15,6 +15,7 @@ from fractions import Fraction
 
 import z3
 
+from .. import interruptible
 from ..model.conventions import DEFAULT, Conventions, pool_indices
 from ..model.opportunity import Evaluation, Opportunity, evaluation_from_pool
 from ..errors import SolverError, SolverTimeout
@@ -70,7 +71,7 @@ class SmtEngine:
             if remaining <= 0:
                 raise SolverTimeout("smt (z3)", f"writing the encoding took longer than {self.timeout:g} s (--solver-timeout)")
             solver.set("timeout", max(1, int(remaining * 1000)))
-        verdict = solver.check()
+        verdict = interruptible.z3_check(solver)  # a signal interrupts z3 and ends the command
         if verdict == z3.unknown:
             reason = solver.reason_unknown()
             if "timeout" in reason or "canceled" in reason:

@@ -81,6 +81,22 @@ def write(task: GroundTask, start: list[int], goal: tuple[list[int], list[int]],
     return path, costs
 
 
+def kill_group(process: subprocess.Popen | None) -> None:
+    """Kill a planner started in a session of its own: the driver and every process
+    it started (Fast Downward's translator and search), then reap it."""
+    if process is None:
+        return
+    try:
+        os.killpg(process.pid, signal.SIGKILL)  # the group outlives a driver that has already ended
+    except (ProcessLookupError, PermissionError):
+        if process.poll() is None:
+            process.kill()
+    process.wait()
+    for stream in (process.stdout, process.stderr):
+        if stream is not None:
+            stream.close()
+
+
 def solve(task: GroundTask, start: list[int], goal: tuple[list[int], list[int]],
           obs_ids: tuple[frozenset[int], ...], must: bool, timeout: float, directory: Path) -> PlanAnswer:
     """c(G, O) (``must``) or c(G, not O) by ``fast-downward-opt`` on the compiled task,
@@ -98,12 +114,10 @@ def solve(task: GroundTask, start: list[int], goal: tuple[list[int], list[int]],
         try:
             out, err = process.communicate(timeout=max(timeout, 0.01))
         except subprocess.TimeoutExpired:
-            os.killpg(process.pid, signal.SIGKILL)  # the driver and the search it started
-            process.communicate()
+            kill_group(process)
             return PlanAnswer("budget", None, None, 0, time.perf_counter() - t0)
-        except BaseException:  # Ctrl-C: stop Fast Downward too
-            os.killpg(process.pid, signal.SIGKILL)
-            process.wait()
+        except BaseException:  # Ctrl-C or SIGTERM: stop Fast Downward too
+            kill_group(process)
             raise
     seconds = time.perf_counter() - t0
     if process.returncode in UNSOLVABLE:

@@ -25,6 +25,7 @@ from ..exact import parse_fraction
 from ..io.files import read_text
 from ..model.atoms import ground_text, split_atom
 from ..model.system import Goal, Literal
+from ..progress import Progress
 from ..scenario.pddl import GroundAction, PddlModel
 from ..vocabulary import RecognitionMethod
 from .planner import Planner
@@ -192,12 +193,15 @@ def recognize_files(domain: str, problem: str, goals_file: str, observations: st
     if RecognitionMethod(method) is RecognitionMethod.COST_DIFFERENCE:
         observed = read_observations(observations, pddl) if observations else ()
         priors = read_priors(priors_file, goals) if priors_file else None
-        result = cost_difference_recognition(planner, goals, pddl.initial_atoms, tuple(o[1] for o in observed), beta, priors)
+        with Progress(len(goals), "recognize") as progress:
+            result = cost_difference_recognition(planner, goals, pddl.initial_atoms, tuple(o[1] for o in observed),
+                                                 beta, priors, progress)
         return result.to_json()
     if priors_file:
         raise InputError(None, "--priors", "priors belong to --method cost-difference")
     state = apply_observations(observations, pddl) if observations else pddl.initial_atoms
-    rec = recognize(planner, goals, state)
+    with Progress(len(goals), "recognize") as progress:
+        rec = recognize(planner, goals, state, progress)
     return {
         "method": RecognitionMethod.SHORTEST_PLAN,
         "plan_lengths": rec.plan_lengths,

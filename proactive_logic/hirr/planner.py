@@ -305,7 +305,11 @@ class Planner:
                 if not planner.supports(problem.kind):
                     raise SolverUnsupported(where, "the planner does not support this PDDL (its features: "
                                             f"{', '.join(sorted(problem.kind.features))})")
-                result = planner.solve(problem, timeout=timeout)
+                try:
+                    result = planner.solve(problem, timeout=timeout)
+                except BaseException:  # Ctrl-C or SIGTERM: unified-planning leaves its process running
+                    compiled_observations.kill_group(getattr(planner, "_process", None))
+                    raise
         except SolverUnsupported:
             raise
         except UPNoRequestedEngineAvailableException:

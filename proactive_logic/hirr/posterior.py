@@ -17,9 +17,10 @@ with uniform priors ``P(G)`` unless given.  Infinite costs: no plan embeds O
 
 Exactness: the ranking is decided on exact values, never on floats.  With
 uniform priors the most likely goals are those of least ``Delta`` (an
-infinite cost placed as above).  With priors, ``P(O | G) P(G)`` are compared
-in 60-digit decimal arithmetic (``exp`` is transcendental, so two different
-exact values never meet there in practice).  The posterior printed is a
+infinite cost placed as above).  With priors, ``ln(P(O | G) P(G))`` are
+compared in 60-digit decimal arithmetic, in logarithms so that no beta * Delta
+overflows (``exp`` is transcendental, so two different exact values never meet
+there in practice).  The posterior printed is a
 decimal string, the one place of the toolkit where a probability is rounded.
 """
 
@@ -31,6 +32,7 @@ from fractions import Fraction
 from typing import Sequence
 
 from ..model.system import Atoms, Goal
+from ..progress import Progress
 from ..vocabulary import RecognitionMethod
 from .planner import Planner
 
@@ -58,14 +60,18 @@ class GoalEvidence:
             return (0, 0)           # P(O | G) = 1
         return (1, self.delta)      # 1 / (1 + exp(beta Delta)), decreasing in Delta
 
-    def likelihood(self, beta: Fraction, context: decimal.Context) -> decimal.Decimal:
+    def log_likelihood(self, beta: Fraction, context: decimal.Context) -> decimal.Decimal | None:
+        """ln P(O | G), or ``None`` when P(O | G) = 0.  In logarithms, so that no
+        beta * Delta overflows: ln(1 / (1 + e^x)) = -(x + ln(1 + e^-x)) for x > 0."""
         kind, delta = self.rank()
         if kind == 2:
-            return decimal.Decimal(0)
+            return None
         if kind == 0:
-            return decimal.Decimal(1)
-        exponent = context.multiply(_decimal(beta, context), decimal.Decimal(delta))
-        return context.divide(decimal.Decimal(1), context.add(decimal.Decimal(1), context.exp(exponent)))
+            return decimal.Decimal(0)
+        x = context.multiply(_decimal(beta, context), decimal.Decimal(delta))
+        if x > 0:
+            return context.minus(context.add(x, context.ln(context.add(1, context.exp(context.minus(x))))))
+        return context.minus(context.ln(context.add(1, context.exp(x))))
 
 
 @dataclass(frozen=True)
@@ -87,7 +93,7 @@ class CostDifferenceRecognition:
             "costs": {e.goal: {"with_observations": e.cost_with, "without_observations": e.cost_without}
                       for e in self.evidence},
             "cost_difference": {e.goal: e.delta for e in self.evidence},
-            "posterior": {g: str(p.quantize(quantum)) for g, p in self.posterior.items()},
+            "posterior": {g: f"{p.quantize(quantum):f}" for g, p in self.posterior.items()},
             "most_likely": list(self.most_likely),
             "intention": self.intention,
         }
@@ -99,14 +105,21 @@ def _decimal(value: Fraction, context: decimal.Context) -> decimal.Decimal:
 
 def cost_difference_recognition(planner: Planner, goals: Sequence[Goal], state: Atoms, observations: Sequence[str],
                                 beta: Fraction = Fraction(1),
-                                priors: dict[str, Fraction] | None = None) -> CostDifferenceRecognition:
-    evidence = []
-    for goal in goals:
-        with_o, without_o = planner.costs_with_and_without(state, goal, observations)
-        evidence.append(GoalEvidence(goal.name, with_o, without_o))
-    context = decimal.Context(prec=PRECISION)
+                                priors: dict[str, Fraction] | None = None,
+                                progress: Progress | None = None) -> CostDifferenceRecognition:
+    evidence = [GoalEvidence(g.name, *planner.costs_with_and_without(state, g, observations))
+                for g in Progress.each_of(progress, goals, lambda g: g.name)]
+    context = decimal.Context(prec=PRECISION, Emax=decimal.MAX_EMAX, Emin=decimal.MIN_EMIN)
     prior = priors or {g.name: Fraction(1, len(goals)) for g in goals}
-    weights = {e.goal: context.multiply(e.likelihood(beta, context), _decimal(prior[e.goal], context)) for e in evidence}
+    # ln(P(O | G) P(G)) per goal (None: probability 0), then the posterior relative to the largest
+    logs: dict[str, decimal.Decimal | None] = {}
+    for e in evidence:
+        likelihood = e.log_likelihood(beta, context)
+        logs[e.goal] = None if likelihood is None or prior[e.goal] == 0 else \
+            context.add(likelihood, context.ln(_decimal(prior[e.goal], context)))
+    top = max((w for w in logs.values() if w is not None), default=None)
+    weights = {g: decimal.Decimal(0) if w is None or top is None else context.exp(context.subtract(w, top))
+               for g, w in logs.items()}
     total = sum(weights.values(), decimal.Decimal(0))
     posterior = {g: (context.divide(w, total) if total else decimal.Decimal(0)) for g, w in weights.items()}
     if priors is None:  # exact: the least Delta
@@ -114,6 +127,5 @@ def cost_difference_recognition(planner: Planner, goals: Sequence[Goal], state: 
         best = min((e.rank() for e in possible), default=None)
         most_likely = tuple(e.goal for e in possible if e.rank() == best)
     else:
-        top = max(weights.values(), default=decimal.Decimal(0))
-        most_likely = tuple(g for g, w in weights.items() if w == top and w > 0)
+        most_likely = tuple(g for g, w in logs.items() if w is not None and w == top)
     return CostDifferenceRecognition(tuple(evidence), posterior, most_likely, beta)

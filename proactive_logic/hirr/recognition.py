@@ -29,6 +29,7 @@ from ..model.des_change import DesChange
 from ..model.opportunity import Opportunity
 from ..errors import ModelError
 from ..exact import ONE
+from ..progress import Progress
 from ..model.system import Atoms, Goal
 from .planner import Planner, PlanResult, PlanStatus
 from .posterior import cost_difference_recognition
@@ -57,8 +58,8 @@ class Recognition:
         return self.plan[0] if self.plan else None
 
 
-def recognize(planner: Planner, goals: tuple[Goal, ...], state: Atoms) -> Recognition:
-    plans = tuple(planner.shortest_plan(state, g) for g in goals)
+def recognize(planner: Planner, goals: tuple[Goal, ...], state: Atoms, progress: Progress | None = None) -> Recognition:
+    plans = tuple(planner.shortest_plan(state, g) for g in Progress.each_of(progress, goals, lambda g: g.name))
     open_plans = [p for p in plans if p.status is PlanStatus.SOLVED]
     if not open_plans:
         return Recognition(plans, None, ())

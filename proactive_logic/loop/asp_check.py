@@ -134,7 +134,7 @@ def solve_incrementally(facts: str, length: int, timeout: float | None = None,
     for t in range(min(length, length if last is None else last) + 1):
         parts = [("base", [])] if t == 0 else [("step", [clingo.Number(t)])]
         try:
-            ctl.ground(parts + [("check", [clingo.Number(t)])])
+            clingo_run.ground(ctl, parts + [("check", [clingo.Number(t)])])
         except RuntimeError as error:
             raise clingo_run.grounding_failed(ENGINE, messages, error) from None
         query = clingo.Function("query", [clingo.Number(t)])

@@ -22,6 +22,7 @@ from typing import Callable
 
 import z3
 
+from .. import interruptible
 from ..model.conventions import Conventions
 from ..engines.reference import ReferenceEngine
 from ..errors import ProactiveError, SolverError
@@ -30,6 +31,7 @@ from ..io.files import output_directory, write_atomically
 from ..model.system import ExplicitSystem
 from ..engines.smt_encoding import SmtLibEncoder
 from ..vocabulary import Outcome
+from . import cvc5_process
 from .symbolic import SymbolicSmtSystem
 
 ACTIONS = ("a", "b")
@@ -171,28 +173,9 @@ class Script:
 
 
 def _cvc5(script: Script, timeout: float | None) -> list[str]:
-    """cvc5's answer to each check of ``script``, up to the first that is not unsat."""
-    import cvc5
-
-    tm = cvc5.TermManager()
-    solver = cvc5.Solver(tm)
-    solver.setOption("incremental", "true")
-    if timeout is not None:
-        solver.setOption("tlimit-per", str(_milliseconds(timeout)))
-    symbols = cvc5.SymbolManager(tm)
-    parser = cvc5.InputParser(solver, symbols)
-    parser.setStringInput(cvc5.InputLanguage.SMT_LIB_2_6, script.text(), "query")
-    answers: list[str] = []
-    while True:
-        command = parser.nextCommand()
-        if command.isNull():
-            break
-        out = command.invoke(solver, symbols)
-        if out and out.strip():
-            answers.append(out.strip())
-            if answers[-1] != "unsat":
-                break
-    return answers
+    """cvc5's answer to each check of ``script``, up to the first that is not unsat
+    (from cvc5's own process, which a signal ends at once)."""
+    return cvc5_process.answers(script.text(), None if timeout is None else _milliseconds(timeout))
 
 
 def _milliseconds(timeout: float) -> int:
@@ -218,13 +201,10 @@ def _z3(script: Script, timeout: float | None) -> tuple[list[str], z3.ModelRef |
     for step in script.steps:
         solver.push()
         solver.from_string(f"(assert (not {step}))")
-        began = time.perf_counter()
-        verdict = solver.check()
+        verdict = interruptible.z3_check(solver)  # a signal interrupts z3 and ends the command
         reason = solver.reason_unknown() if verdict == z3.unknown else ""
-        if reason == "canceled" and timeout is not None and time.perf_counter() - began >= _milliseconds(timeout) / 1000:
+        if reason == "canceled" and timeout is not None:
             reason = "timeout"  # after push, z3's incremental solver says "canceled" when its time is up
-        elif reason in ("canceled", "interrupted from keyboard"):
-            raise KeyboardInterrupt  # z3 caught Ctrl-C itself: stop, as the user asked, not "unknown"
         answers.append(str(verdict))
         if verdict == z3.sat:
             return answers, solver.model(), ""

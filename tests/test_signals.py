@@ -1,0 +1,221 @@
+"""Signals end any command promptly (issue 14, part 2): inside a z3 check,
+a cvc5 check, a clingo grounding or search and a planner process, Ctrl-C
+(exit 130) and SIGTERM (exit 143) are acted on within a second, with one line,
+no traceback, no temporary file and no process left behind.
+
+The in-process tests raise ``KeyboardInterrupt`` from a timer's signal handler,
+as Python's own SIGINT handler does, while the solver works on a problem that
+takes it far longer than the test waits (a pigeonhole formula)."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+import uuid
+from contextlib import contextmanager
+from pathlib import Path
+
+import pytest
+
+from proactive_logic.errors import SolverError
+
+ROOT = Path(__file__).resolve().parent.parent
+PROMPT = 5.0
+"""Seconds a test allows from the signal to the end (what it checks is about a
+second; the slack is for a loaded CI machine)."""
+
+
+def pigeonhole(n: int) -> str:
+    """n + 1 pigeons in n holes, in SMT-LIB (unsatisfiable; hard for CDCL solvers)."""
+    p = [[f"p{i}_{j}" for j in range(n)] for i in range(n + 1)]
+    lines = ["(set-logic QF_UF)"] + [f"(declare-const {x} Bool)" for row in p for x in row]
+    lines += [f"(assert (or {' '.join(row)}))" for row in p]
+    lines += [f"(assert (not (and {p[i][j]} {p[k][j]})))" for j in range(n) for i in range(n + 1) for k in range(i + 1, n + 1)]
+    return "\n".join(lines) + "\n"
+
+
+@contextmanager
+def interrupted_after(seconds: float):
+    """A ``KeyboardInterrupt`` raised in this (main) thread ``seconds`` from now; yields
+    a list that receives the moment it was raised."""
+    raised: list[float] = []
+
+    def interrupt(signum, frame):
+        raised.append(time.perf_counter())
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGALRM, interrupt)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield raised
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def test_a_z3_check_is_interrupted_at_once():
+    import z3
+
+    from proactive_logic import interruptible
+
+    solver = z3.Solver()
+    solver.from_string(pigeonhole(13))  # minutes for z3
+    with interrupted_after(0.5) as raised, pytest.raises(KeyboardInterrupt):
+        interruptible.z3_check(solver)
+    assert time.perf_counter() - raised[0] < PROMPT
+
+
+def test_a_cvc5_check_is_interrupted_at_once_and_its_process_killed():
+    from proactive_logic.verify import cvc5_process
+
+    script = pigeonhole(11) + "(check-sat)\n"  # minutes for cvc5
+    with interrupted_after(1.0) as raised, pytest.raises(KeyboardInterrupt):
+        cvc5_process.answers(script, None)
+    assert time.perf_counter() - raised[0] < PROMPT
+    assert cvc5_process._process is None
+    assert cvc5_process.answers("(set-logic QF_UF)\n(declare-const x Bool)\n(assert x)\n(check-sat)\n", None) == ["sat"]
+
+
+def test_cvc5_process_failures_are_solver_errors_never_answers():
+    from proactive_logic.verify import cvc5_process
+
+    with pytest.raises(SolverError, match="cvc5"):
+        cvc5_process.answers("(set-logic QF_UF)\n(assert (undeclared))\n(check-sat)\n", None)
+    cvc5_process.answers("(check-sat)\n", None)
+    process = cvc5_process._process
+    assert process is not None
+    os.kill(process.pid, signal.SIGKILL)  # a crash between two queries
+    process.wait()
+    assert cvc5_process.answers("(check-sat)\n", None) == ["sat"]  # a new process serves the next
+    os.kill(cvc5_process._process.pid, signal.SIGSEGV)
+    cvc5_process._process.wait()
+    cvc5_process._process = _replaced_by_dead_process()
+    with pytest.raises(SolverError, match="ended without an answer"):
+        cvc5_process.answers("(check-sat)\n", None)
+
+
+def _replaced_by_dead_process():
+    """A process that takes the query and ends without answering (as cvc5 does when it crashes mid-check)."""
+    return subprocess.Popen([sys.executable, "-c", "import sys; sys.stdin.readline(); sys.exit(134)"],
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+
+
+GROUND_FOREVER = """
+import sys, time, signal
+from proactive_logic import interruptible
+from proactive_logic.cli import _end_if_left_behind
+from proactive_logic.engines import clingo_run
+
+interruptible.end_process_on_interrupt()       # as the proactive command does
+ctl, _ = clingo_run.control([], "test")
+ctl.add("base", [], "n(1..500). p(X,Y,Z) :- n(X), n(Y), n(Z), X + Y > Z * 2, X < Y.")
+def interrupt(signum, frame):
+    global raised
+    raised = time.perf_counter()
+    raise KeyboardInterrupt
+signal.signal(signal.SIGALRM, interrupt)
+signal.setitimer(signal.ITIMER_REAL, 0.5)
+try:
+    clingo_run.ground(ctl, [("base", [])])
+except KeyboardInterrupt:
+    print(time.perf_counter() - raised, interruptible.left_behind())
+_end_if_left_behind(130)
+"""
+
+
+def test_a_clingo_grounding_is_interrupted_at_once_and_the_process_ends_cleanly():
+    # clingo cannot stop a grounding: the command leaves it and ends by os._exit (a normal
+    # exit with clingo still working crashes in its static destructors)
+    done = subprocess.run([sys.executable, "-c", GROUND_FOREVER], capture_output=True, text=True, timeout=120)
+    seconds, left = done.stdout.split()
+    assert (done.returncode, left, done.stderr) == (130, "True", "")
+    assert float(seconds) < PROMPT
+
+
+def test_a_clingo_search_is_interrupted_at_once():
+    from proactive_logic.deadline import Deadline
+    from proactive_logic.engines import clingo_run
+
+    ctl, _ = clingo_run.control([], "test")  # pigeonhole: 13 pigeons, 12 holes
+    ctl.add("base", [], "p(1..13). h(1..12). 1 { in(P, H) : h(H) } 1 :- p(P). :- in(P, H), in(Q, H), P < Q.")
+    clingo_run.ground(ctl, [("base", [])])
+    with interrupted_after(0.5) as raised, pytest.raises(KeyboardInterrupt):
+        clingo_run.solve(ctl, Deadline(None, "test"), lambda model: None)
+    assert time.perf_counter() - raised[0] < PROMPT
+
+
+# -- the installed command -----------------------------------------------------------------------
+def _processes_marked(mark: str) -> list[int]:
+    """The processes whose environment carries ``mark`` (the command's and all it started)."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                if mark.encode() in (entry / "environ").read_bytes():
+                    found.append(int(entry.name))
+            except OSError:
+                pass
+    return found
+
+
+def _signalled(tmp_path: Path, argv: list[str], sig: int, after: float) -> tuple[int, str, float, list[int]]:
+    """Run ``proactive argv``, send ``sig`` after ``after`` s; its exit code, standard
+    error, the seconds from the signal to its end, and the processes it left behind."""
+    mark = f"PROACTIVE_TEST_MARK={uuid.uuid4().hex}"
+    temporary = tmp_path / "tmp"
+    temporary.mkdir(exist_ok=True)
+    env = dict(os.environ, PROACTIVE_TEST_MARK=mark.partition("=")[2], TMPDIR=str(temporary), PROACTIVE_CACHE_DIR="off")
+    process = subprocess.Popen([sys.executable, "-m", "proactive_logic", *argv], stdout=subprocess.DEVNULL,
+                               stderr=subprocess.PIPE, text=True, env=env, cwd=tmp_path,
+                               # a background job inherits SIGINT ignored: give it a terminal's disposition
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    time.sleep(after)
+    assert process.poll() is None, "the command ended before the signal: give it more work"
+    sent = time.perf_counter()
+    process.send_signal(sig)
+    _, err = process.communicate(timeout=60)
+    seconds = time.perf_counter() - sent
+    time.sleep(0.2)
+    left = _processes_marked(mark)
+    for pid in left:
+        os.kill(pid, signal.SIGKILL)
+    assert not list(temporary.iterdir()), "a temporary file was left behind"
+    return process.returncode, err, seconds, left
+
+
+@pytest.mark.parametrize("sig, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_prove_ends_promptly_inside_the_solvers(tmp_path, sig, code):
+    # about 15 s of z3 and cvc5 checks, each of several seconds
+    got, err, seconds, left = _signalled(tmp_path, ["prove", "--theorem", "equilibrium-monotone-in-K", "-K", "4"], sig, 4.0)
+    assert (got, err.count("\n"), "Traceback" in err) == (code, 1, False), err
+    assert seconds < PROMPT and not left
+
+
+@pytest.mark.parametrize("sig, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_recognize_ends_promptly_and_kills_the_planner(tmp_path, sig, code):
+    data = ROOT / "tests" / "data" / "ipc" / "logistics"
+    argv = ["recognize", "--domain", str(data / "domain.pddl"), "--problem", str(data / "problem.pddl"),
+            "--goals", str(data / "goals.txt"), "--planner", "fast-downward-opt"]  # a planner process per goal
+    got, err, seconds, left = _signalled(tmp_path, argv, sig, 2.0)
+    assert (got, err.count("\n"), "Traceback" in err) == (code, 1, False), err
+    assert seconds < PROMPT and not left
+
+
+def test_the_command_imports_nothing_heavy_before_its_signal_handlers():
+    # the moment before ``main()`` installs its handlers is the import of proactive_logic.cli: keep it tiny
+    out = subprocess.run([sys.executable, "-c", "import sys, proactive_logic.cli; "
+                          "print(sorted(m for m in sys.modules if m.startswith('proactive_logic') or m in "
+                          "('z3', 'clingo', 'cvc5', 'unified_planning', 'typing', 'fractions')))"],
+                         capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "['proactive_logic', 'proactive_logic.cli']"
+
+
+@pytest.mark.parametrize("after", [0.1, 0.2, 0.4, 0.8, 1.6])
+def test_ctrl_c_during_the_start_is_one_line(tmp_path, after):
+    # the imports of a command that then proves for about 15 s
+    got, err, seconds, left = _signalled(tmp_path, ["prove", "--theorem", "equilibrium-monotone-in-K", "-K", "4"],
+                                         signal.SIGINT, after)
+    assert (got, err.strip(), seconds < PROMPT, left) == (130, "proactive: interrupted", True, [])
