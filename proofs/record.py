@@ -7,7 +7,8 @@ import sys
 
 def record(report: dict) -> dict:
     return {"bound": report["bound"], "lookahead": report["lookahead"],
-            "theorems": {t["theorem"]: {k: t[k] for k in ("scope", "z3", "cvc5", "outcome")} for t in report["theorems"]}}
+            "theorems": {t["theorem"]: {"scope": t["scope_text"], **{k: t[k] for k in ("z3", "cvc5", "outcome")}}
+                         for t in report["theorems"] if t["scope"]["kind"] == "bounded"}}
 
 
 if __name__ == "__main__":

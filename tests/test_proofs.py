@@ -53,7 +53,8 @@ def test_each_theorem_at_the_full_bound(theorem, tmp_path, capsys):
 
 
 def test_the_json_report_at_a_small_bound(tmp_path, capsys):
-    assert main(["prove", "--json", "--bound", "2", "--lookahead", "1", "--output-dir", str(tmp_path)]) == 0
+    assert main(["prove", "--json", "--scope", "bounded", "--bound", "2", "--lookahead", "1",
+                 "--output-dir", str(tmp_path)]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["all_as_expected"] and data["bound"] == 2 and data["lookahead"] == data["horizon"] == 1
     assert [t["theorem"] for t in data["theorems"]] == [t.name for t in CATALOGUE]
@@ -69,7 +70,8 @@ def test_a_wrong_expectation_fails_the_command(tmp_path, capsys, monkeypatch):
 
     wrong = [dataclasses.replace(t, expected="proved") if t.name == "desirable-state-in-equilibrium" else t for t in CATALOGUE]
     monkeypatch.setattr(catalogue, "CATALOGUE", wrong)
-    assert main(["prove", "--theorem", "desirable-state-in-equilibrium", "--output-dir", str(tmp_path)]) == 1
+    assert main(["prove", "--theorem", "desirable-state-in-equilibrium", "--scope", "bounded",
+                 "--output-dir", str(tmp_path)]) == 1
     assert "EXPECTED PROVED" in capsys.readouterr().out
 
 
@@ -122,8 +124,8 @@ def test_conventions_are_named():
 
 
 def test_unknown_is_reported_with_its_query(tmp_path, capsys):
-    assert main(["prove", "--theorem", "degrees-in-unit-interval", "--solver-timeout", "0.001", "--json",
-                 "--output-dir", str(tmp_path)]) == 1
+    assert main(["prove", "--theorem", "degrees-in-unit-interval", "--scope", "bounded", "--solver-timeout", "0.001",
+                 "--json", "--output-dir", str(tmp_path)]) == 1
     (t,) = json.loads(capsys.readouterr().out)["theorems"]
     assert t["outcome"] == "unknown" and t["query"].endswith(".smt2") and t["counterexample"] is None
     assert (tmp_path / t["query"].rsplit("/", 1)[-1]).read_text().startswith("(set-logic QF_LRA)")

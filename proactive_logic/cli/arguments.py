@@ -166,10 +166,18 @@ def _prove(sub) -> None:
                    "bound; exit 0 only when every outcome is the expected one.")
     p.add_argument("--theorem", metavar="NAME", help="one theorem (default: all)")
     p.add_argument("--list", action="store_true", help="list the theorems and stop")
+    p.add_argument("--scope", choices=["unbounded", "bounded", "all"], default="all",
+                   help="unbounded: for every finite system and every K (uninterpreted sorts, induction on K); "
+                        "bounded: for every system up to --bound states and K up to -K; all (default): both, "
+                        "the unbounded set first")
+    p.add_argument("--recheck", metavar="DIR",
+                   help="re-run z3 and cvc5 on the queries stored in DIR (e.g. proofs/unbounded) and compare "
+                        "their answers with the stored ones, without the catalogue")
     p.add_argument("--bound", type=positive, default=4, metavar="N", help="systems of up to N states (default: 4)")
     lookahead_option(p, default=3, help="look-aheads up to K (default: 3; --horizon is the old spelling)")
     p.add_argument("--output-dir", default="proofs-out", metavar="DIR",
-                   help="where counterexamples (.json) and unknown queries (.smt2) go (default: proofs-out)")
+                   help="where counterexamples (.json), unknown queries (.smt2) and the unbounded "
+                        "proofs' queries and answers (unbounded/) go (default: proofs-out)")
     solver_timeout_option(p)
     json_option(p)
     p.set_defaults(func=commands.cmd_prove)

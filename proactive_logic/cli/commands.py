@@ -185,28 +185,47 @@ def cmd_export_facts(args: argparse.Namespace) -> int:
 
 
 def cmd_prove(args: argparse.Namespace) -> int:
-    from ..report.proofs import proof_table
+    from ..report.proofs import proof_table, recheck_table
     from ..verify.catalogue import CATALOGUE
     from ..verify.prover import run_theorem
+    from ..verify.unbounded_catalogue import UNBOUNDED
+    from ..verify.unbounded_prover import UnboundedRecord, recheck, run_unbounded, store
 
-    theorems = CATALOGUE
+    if args.recheck:
+        rows = recheck(Path(args.recheck), args.solver_timeout)
+        ok = all(r["reproduced"] for r in rows)
+        return answer(args, {"recheck": args.recheck, "queries": rows, "all_reproduced": ok},
+                      lambda: [recheck_table(rows), f"{len(rows)} queries, {'all reproduced' if ok else 'NOT ALL REPRODUCED'}"],
+                      ok)
+    unbounded = UNBOUNDED if args.scope in ("unbounded", "all") else []
+    bounded = CATALOGUE if args.scope in ("bounded", "all") else []
     if args.theorem:
-        theorems = [t for t in CATALOGUE if t.name == args.theorem]
-        if not theorems:
-            raise InputError(None, "--theorem", f"unknown theorem {args.theorem!r} (see proactive prove --list)")
+        unbounded = [t for t in unbounded if t.name == args.theorem]
+        bounded = [t for t in bounded if t.name == args.theorem]
+        if not unbounded and not bounded:
+            raise InputError(None, "--theorem", f"unknown theorem {args.theorem!r} in scope {args.scope} "
+                                                "(see proactive prove --list)")
     if args.list:
-        for t in CATALOGUE:
-            print(f"{t.name}: {t.statement} [{t.conventions.name}; expected {t.expected}]")
+        for t in unbounded:
+            print(f"{t.name}: {t.statement} [unbounded; {t.conventions.name}; expected {t.expected}]")
+        for t in bounded:
+            print(f"{t.name}: {t.statement} [bounded; {t.conventions.name}; expected {t.expected}]")
         return ExitCode.OK
     output_directory(args.output_dir, create=False)
-    records = []
-    with Progress(len(theorems), "prove") as progress:
-        for t in theorems:
+    records: list = []
+    with Progress(len(unbounded) + len(bounded), "prove") as progress:
+        for u in unbounded:
+            progress.working_on(f"{u.name} (unbounded)")
+            records.append(run_unbounded(u, Path(args.output_dir), args.solver_timeout))
+            progress.advance()
+        for t in bounded:
             progress.working_on(t.name)
             records.append(run_theorem(t, args.bound, args.lookahead, Path(args.output_dir), args.solver_timeout))
             progress.advance()
+    if unbounded:
+        store(Path(args.output_dir), [r for r in records if isinstance(r, UnboundedRecord)])
     ok = all(r.as_expected for r in records)
-    return answer(args, {"bound": args.bound, "lookahead": args.lookahead, "horizon": args.lookahead,
+    return answer(args, {"scope": args.scope, "bound": args.bound, "lookahead": args.lookahead, "horizon": args.lookahead,
                          "theorems": [r.to_json() for r in records], "all_as_expected": ok},
                   lambda: [proof_table(records), f"{len(records)} theorems, {'all as expected' if ok else 'NOT ALL AS EXPECTED'}"],
                   ok)

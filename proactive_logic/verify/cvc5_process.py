@@ -29,17 +29,24 @@ _errors = None  # the process's standard error: an unnamed temporary file, its o
 _turn = threading.Lock()
 
 
-def answers(script: str, timeout_ms: int | None) -> list[str]:
+def answers(script: str, timeout_ms: int | None, options: dict | None = None) -> list[str]:
     """cvc5's answer to each ``check-sat`` of ``script`` up to the first that is not ``unsat``
-    (one query at a time: threads that prove at once take turns)."""
+    (one query at a time: threads that prove at once take turns); ``options``: cvc5's
+    options by name (e.g. ``{"finite-model-find": "true"}``)."""
+    return reply(script, timeout_ms, options)["answers"]
+
+
+def reply(script: str, timeout_ms: int | None, options: dict | None = None, model: list[str] | None = None) -> dict:
+    """The worker's whole reply (see :mod:`.cvc5_worker`): the answers, and with ``model``
+    (function names) the countermodel's universes and tables when the last answer is sat."""
     with _turn:
-        return _answers(script, timeout_ms)
+        return _reply({"script": script, "timeout_ms": timeout_ms, "options": options or {}, "model": model or []})
 
 
-def _answers(script: str, timeout_ms: int | None) -> list[str]:
+def _reply(request: dict) -> dict:
     process = _running()
     try:
-        process.stdin.write(json.dumps({"script": script, "timeout_ms": timeout_ms}) + "\n")
+        process.stdin.write(json.dumps(request) + "\n")
         process.stdin.flush()
         line = process.stdout.readline()
     except BrokenPipeError:
@@ -49,10 +56,10 @@ def _answers(script: str, timeout_ms: int | None) -> list[str]:
         raise
     if not line:
         raise SolverError("cvc5", f"the cvc5 process ended without an answer{_last_words()}")
-    reply = json.loads(line)
-    if "error" in reply:
-        raise SolverError("cvc5", reply["error"])
-    return reply["answers"]
+    got = json.loads(line)
+    if "error" in got:
+        raise SolverError("cvc5", got["error"])
+    return got
 
 
 def _running() -> subprocess.Popen:

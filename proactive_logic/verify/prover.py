@@ -287,6 +287,8 @@ class ProofRecord:
     cvc5: str
     seconds: float
     file: str | None = None
+    states: int = 0        # the bound N
+    lookahead: int = 0     # the largest K
 
     @property
     def as_expected(self) -> bool:
@@ -294,7 +296,8 @@ class ProofRecord:
 
     def to_json(self) -> dict:
         t = self.theorem
-        return {"theorem": t.name, "statement": t.statement, "conventions": t.conventions.name, "scope": self.scope,
+        return {"theorem": t.name, "statement": t.statement, "conventions": t.conventions.name,
+                "scope": {"kind": "bounded", "states": self.states, "lookahead": self.lookahead}, "scope_text": self.scope,
                 "z3": self.z3, "cvc5": self.cvc5, "outcome": self.outcome, "expected": t.expected,
                 "as_expected": self.as_expected, "seconds": round(self.seconds, 3),
                 "counterexample": self.file if self.outcome is Outcome.REFUTED else None,
@@ -304,12 +307,14 @@ class ProofRecord:
 def run_theorem(theorem: Theorem, bound: int, max_lookahead: int, out_dir: Path,
                 timeout: float | None = None) -> ProofRecord:
     """:func:`prove`, with a refutation or an unknown answer as a record rather than an exception."""
+    k = 0 if theorem.lookaheads is Lookaheads.ZERO else max_lookahead
     try:
         proof = prove(theorem, bound, max_lookahead, out_dir, timeout)
-        return ProofRecord(theorem, Outcome.PROVED, proof.scope, proof.z3, proof.cvc5, proof.seconds)
+        return ProofRecord(theorem, Outcome.PROVED, proof.scope, proof.z3, proof.cvc5, proof.seconds, None, bound, k)
     except Refuted as refuted:
-        return ProofRecord(theorem, Outcome.REFUTED, refuted.scope, "sat", "sat", refuted.seconds, str(refuted.file))
+        return ProofRecord(theorem, Outcome.REFUTED, refuted.scope, "sat", "sat", refuted.seconds, str(refuted.file),
+                           bound, k)
     except Unknown as unknown:
         z3_answer, cvc5_answer = ("unknown", "-") if unknown.solver == "z3" else ("-", "unknown")
         return ProofRecord(theorem, Outcome.UNKNOWN, f"N = {bound}, K <= {max_lookahead}", z3_answer, cvc5_answer,
-                           0.0, str(unknown.file))
+                           0.0, str(unknown.file), bound, k)

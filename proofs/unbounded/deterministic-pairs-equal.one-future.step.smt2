@@ -1,0 +1,93 @@
+(set-logic ALL)
+; benchmark generated from python API
+(set-info :status unknown)
+(declare-sort State 0)
+(declare-sort Action 0)
+(declare-fun fr (State State) Bool)
+(declare-fun next (State) State)
+(declare-fun walk (Int State) State)
+(declare-fun k0 () Int)
+(declare-fun F (Int State State) Bool)
+(declare-fun des (State) Real)
+(declare-fun app (Action State) Bool)
+(declare-fun res (Action State State) Bool)
+(declare-fun res_some (Action State) State)
+(declare-fun F_pred (Int State State) State)
+(declare-fun BF (Action State Int State) Bool)
+(declare-fun BF_via (Action State Int State) State)
+(assert
+ (forall ((x State) )(fr x (next x)))
+ )
+(assert
+ (forall ((x State) (y State) )(let (($x644 (= y (next x))))
+ (let (($x48 (fr x y)))
+ (=> $x48 $x644))))
+ )
+(assert
+ (forall ((s State) )(= (walk 0 s) s))
+ )
+(assert
+ (forall ((k Int) (s State) )(! (let (($x671 (>= k 0)))
+ (=> $x671 (= (walk (+ k 1) s) (next (walk k s))))) :pattern ( (walk (+ k 1) s) )))
+ )
+(assert
+ (>= k0 0))
+(assert
+ (let (($x267 (forall ((s State) (x State) )(let (($x252 (= x (walk k0 s))))
+ (let (($x254 (F k0 s x)))
+ (=> $x254 $x252))))
+ ))
+ (let (($x259 (forall ((s State) )(F k0 s (walk k0 s)))
+ ))
+ (and $x259 $x267))))
+(assert
+ (forall ((x State) )(and (>= (des x) 0.0) (<= (des x) 1.0)))
+ )
+(assert
+ (forall ((a Action) (s State) (t State) )(let (($x25 (app a s)))
+ (let (($x26 (res a s t)))
+ (=> $x26 $x25))))
+ )
+(assert
+ (forall ((a Action) (s State) )(let (($x32 (res a s (res_some a s))))
+ (let (($x33 (app a s)))
+ (=> $x33 $x32))))
+ )
+(assert
+ (forall ((s State) (x State) )(= (F 0 s x) (= x s)))
+ )
+(assert
+ (forall ((k Int) (s State) (u State) (x State) )(! (let (($x48 (fr u x)))
+ (let (($x49 (F k s u)))
+ (let (($x54 (and (>= k 0) $x49 $x48)))
+ (=> $x54 (F (+ k 1) s x))))) :pattern ( (F k s u) (fr u x) )))
+ )
+(assert
+ (forall ((k Int) (s State) (x State) )(let (($x62 (and (F k s (F_pred k s x)) (fr (F_pred k s x) x))))
+ (=> (and (>= k 0) (F (+ k 1) s x)) $x62)))
+ )
+(assert
+ (forall ((k Int) (s State) (x State) )(let (($x40 (F k s x)))
+ (let (($x42 (not $x40)))
+ (=> (< k 0) $x42))))
+ )
+(assert
+ (forall ((a Action) (s State) (k Int) (t State) (x State) )(let (($x73 (BF a s k x)))
+ (let (($x40 (F k t x)))
+ (let (($x75 (and (res a s t) $x40)))
+ (=> $x75 $x73)))))
+ )
+(assert
+ (forall ((a Action) (s State) (k Int) (x State) )(let (($x83 (and (res a s (BF_via a s k x)) (F k (BF_via a s k x) x))))
+ (let (($x84 (BF a s k x)))
+ (=> $x84 $x83))))
+ )
+(assert
+ (let (($x265 (forall ((s State) (x State) )(=> (F (+ k0 1) s x) (= x (walk (+ k0 1) s))))
+))
+(let (($x271 (forall ((s State) )(let ((?x256 (+ k0 1)))
+(F ?x256 s (walk ?x256 s))))
+))
+(let (($x266 (and $x271 $x265)))
+(not $x266)))))
+(check-sat)

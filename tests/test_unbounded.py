@@ -1,0 +1,177 @@
+"""The unbounded proof layer (issue 15): every theorem for every finite system,
+by z3 and cvc5; refutations with solver-found finite countermodels, replayed;
+the axiomatised definitions tied to the engines' values on concrete systems;
+the stored artefacts rechecked."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from fractions import Fraction
+from pathlib import Path
+
+import pytest
+import z3
+from hypothesis import given, settings, strategies as st
+
+from proactive_logic.cli import main
+from proactive_logic.engines.reference import ReferenceEngine
+from proactive_logic.io.explicit_json import read_explicit_system
+from proactive_logic.model.conventions import NAMED
+from proactive_logic.verify.catalogue import CATALOGUE
+from proactive_logic.verify.unbounded import Definitions
+from proactive_logic.verify.unbounded_catalogue import UNBOUNDED
+from proactive_logic.verify.unbounded_prover import run_unbounded
+from proactive_logic.vocabulary import Outcome
+from strategies import explicit_systems
+
+ROOT = Path(__file__).resolve().parent.parent
+STORED = ROOT / "proofs" / "unbounded"
+
+
+@pytest.fixture(scope="module")
+def records(tmp_path_factory):
+    out = tmp_path_factory.mktemp("unbounded")
+    return out, {e.name: run_unbounded(e, out, timeout=60) for e in UNBOUNDED}
+
+
+def test_every_unbounded_theorem_has_its_expected_outcome_by_both_solvers(records):
+    _, got = records
+    proved = [r for r in got.values() if r.outcome is Outcome.PROVED]
+    refuted = [r for r in got.values() if r.outcome is Outcome.REFUTED]
+    assert all(r.as_expected for r in got.values()), {n: r.outcome for n, r in got.items() if not r.as_expected}
+    assert len(proved) >= 10 and len(refuted) >= 2
+    for r in proved:
+        assert all((a.z3, a.cvc5) == ("unsat", "unsat") for a in r.answers), r.entry.name
+    for r in refuted:
+        assert [(a.z3, a.cvc5) for a in r.answers] == [("sat", "sat")]
+
+
+def test_every_true_bounded_theorem_is_proved_unbounded():
+    unbounded = {e.name for e in UNBOUNDED}
+    assert {t.name for t in CATALOGUE} <= unbounded
+
+
+def test_induction_theorems_prove_a_base_and_a_step(records):
+    _, got = records
+    for name in ("deterministic-pairs-equal", "opp6-below-opp5-inf-empty-one-stutter"):
+        queries = [a.query.name for a in got[name].answers]
+        assert [q.rsplit(".", 1)[-1] for q in queries[:-1]] == ["base", "step"] and queries[-1] == name
+
+
+@pytest.mark.parametrize("name", ["desirable-state-in-equilibrium", "opp6-below-opp5-inf-empty-one",
+                                  "future-types-below-present"])
+def test_each_countermodel_is_a_finite_explicit_system_that_violates_the_conjecture(records, name):
+    _, got = records
+    record = got[name]
+    system = read_explicit_system(Path(record.file))
+    entry = record.entry
+    engine = ReferenceEngine(system, entry.conventions)
+    assert any(not entry.bounded.holds(engine, s, entry.refute_at) for s in system.states)
+
+
+def test_a_false_statement_is_not_proved():
+    """The axioms are not contradictory: a false statement (Opp_3 <= Opp_1 for all k) is
+    neither unsat for z3 nor for cvc5 in the proofs' (symbolic look-ahead) setting."""
+    from proactive_logic.verify.unbounded_catalogue import Unbounded, future_types_below_present
+
+    entry = Unbounded("false", "", NAMED["default"], Outcome.PROVED, future_types_below_present)
+    assert run_unbounded(entry, Path("/nonexistent-never-written"), timeout=5).outcome is not Outcome.PROVED
+
+
+# -- item 3: the axiomatised definitions are the engines' -----------------------------------------
+def _check(facts: list) -> str:
+    solver = z3.Solver()
+    solver.set("timeout", 60000)
+    solver.add(*facts)
+    return str(solver.check())
+
+
+@settings(max_examples=int(os.environ.get("PROACTIVE_REFINEMENT_EXAMPLES", 10)), deadline=None)
+@given(system=explicit_systems(max_states=3, max_actions=2, max_horizon=2).filter(lambda s: s.actions),
+       conventions=st.sampled_from(sorted(NAMED)), fixed=st.booleans(), data=st.data())
+def test_the_unbounded_definitions_give_the_reference_values_on_a_concrete_system(system, conventions, fixed, data):
+    """Instantiate the sorts by an explicit system's states and actions (the proofs'
+    axioms, with a symbolic look-ahead, instantiated at them and at k = -1 .. K + 1; or
+    the refutations' axioms, one symbol per look-ahead up to K): they entail, for every
+    degree of the pool and for Eq, exactly the reference engine's value; they are
+    consistent with the system; and they do not entail Eq plus 1/3."""
+    conv = NAMED[conventions]
+    state = data.draw(st.sampled_from(sorted(system.states)))
+    K = system.lookahead
+    reference = ReferenceEngine(system, conv)
+    d = Definitions(conv, lookaheads=K if fixed else None)
+    facts, states, actions = d.concrete(system)
+    claims = [d.opp(o.kind, actions[o.action], states[state], o.k) == z3.RealVal(str(o.degree))
+              for o in reference.pool(state, K)]
+    eq = d.eq(states[state], K)
+    claims.append(eq == z3.RealVal(str(reference.eq(state, K))))
+    facts = facts + d.instances(list(states.values()), list(actions.values()), K)
+    assert _check(facts) == "sat"
+    assert _check(facts + [z3.Not(z3.And(claims))]) == "unsat"
+    assert _check(facts + [eq == z3.RealVal(str(reference.eq(state, K) + Fraction(1, 3)))]) == "unsat"
+
+
+# -- item 4: the stored artefacts -------------------------------------------------------------------
+def _named_in_order(text: str) -> str:
+    """The query with z3's let-names (``$x517``, ``?x549``: numbered by the context's
+    history) renumbered in order of appearance."""
+    names: dict[str, str] = {}
+    return re.sub(r"[$?]x\d+", lambda m: names.setdefault(m.group(0), f"{m.group(0)[0]}v{len(names)}"), text)
+
+
+def test_the_stored_queries_are_the_ones_prove_writes(tmp_path):
+    # as they are made: by the command, in a process of its own (z3's printer shares
+    # subterms by what else its context holds, so a process that built other queries
+    # first prints the same query with other lets)
+    done = subprocess.run([sys.executable, "-m", "proactive_logic", "prove", "--scope", "unbounded",
+                           "--output-dir", str(tmp_path)], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    written = {p.name: _named_in_order(p.read_text()) for p in (tmp_path / "unbounded").glob("*.smt2")}
+    stored = {p.name: _named_in_order(p.read_text()) for p in STORED.glob("*.smt2")}
+    assert written == stored, f"{sorted(n for n in written if written[n] != stored.get(n))}: regenerate with " \
+                              "proactive prove --scope unbounded --output-dir proofs"
+    assert json.loads((tmp_path / "unbounded" / "manifest.json").read_text()) == \
+        json.loads((STORED / "manifest.json").read_text())
+
+
+def test_recheck_reproduces_every_stored_answer(capsys):
+    assert main(["prove", "--recheck", str(STORED), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["all_reproduced"] and len(report["queries"]) >= 15
+
+
+def test_recheck_reports_an_edited_answer(tmp_path, capsys):
+    copy = tmp_path / "unbounded"
+    shutil.copytree(STORED, copy)
+    manifest = json.loads((copy / "manifest.json").read_text())
+    manifest["queries"][0]["cvc5"] = "sat"
+    (copy / "manifest.json").write_text(json.dumps(manifest))
+    assert main(["prove", "--recheck", str(copy)]) == 1
+    assert "NOT ALL REPRODUCED" in capsys.readouterr().out
+
+
+def test_the_json_scope_of_each_record(tmp_path, capsys):
+    assert main(["prove", "--theorem", "k-zero-is-opp0", "--bound", "2", "--json", "--output-dir", str(tmp_path)]) == 0
+    scopes = [t["scope"] for t in json.loads(capsys.readouterr().out)["theorems"]]
+    assert scopes == [{"kind": "unbounded"}, {"kind": "bounded", "states": 2, "lookahead": 0}]
+
+
+unit_fractions = st.fractions(min_value=0, max_value=1, max_denominator=12)
+
+
+@settings(max_examples=200, deadline=None)
+@given(mode=st.sampled_from(["clamp", "set", "additive", "multiplicative"]), d=unit_fractions, e=unit_fractions)
+def test_the_proofs_des_changes_are_the_codes(mode, d, e):
+    from proactive_logic.model.des_change import DesChange
+    from proactive_logic.verify.unbounded_catalogue import DES_CHANGES
+
+    change = DesChange(mode, e)
+    decrease, increase = DES_CHANGES[mode]
+    value = lambda term: z3.simplify(term).as_fraction()  # noqa: E731
+    q = lambda x: z3.RealVal(str(x))  # noqa: E731
+    assert (value(decrease(q(d), q(e))), value(increase(q(d), q(e)))) == (change.decrease(d), change.increase(d))
