@@ -72,11 +72,10 @@ def call(function: Callable[[], T], stop: Callable[[], object] | None = None) ->
         while not done.wait(SLICE):
             pass
     except BaseException:
+        _left_behind.append(done)  # first: a second signal during the grace below must not hide it
         if stop is not None:
             stop()
             done.wait(GRACE)
-        if not done.is_set():
-            _left_behind.append(done)
         raise
     ok, value = outcome[0]
     if not ok:

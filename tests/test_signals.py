@@ -213,7 +213,7 @@ def test_the_command_imports_nothing_heavy_before_its_signal_handlers():
     assert out.strip() == "['proactive_logic', 'proactive_logic.cli']"
 
 
-@pytest.mark.parametrize("after", [0.1, 0.2, 0.4, 0.8, 1.6])
+@pytest.mark.parametrize("after", [0.3, 0.6, 1.2, 2.4])  # after the interpreter's own start (60-70 ms, more when loaded)
 def test_ctrl_c_during_the_start_is_one_line(tmp_path, after):
     # the imports of a command that then proves for about 15 s
     got, err, seconds, left = _signalled(tmp_path, ["prove", "--theorem", "equilibrium-monotone-in-K", "-K", "4"],

@@ -16,12 +16,14 @@ from pathlib import Path
 
 import pytest
 import z3
-from hypothesis import given, settings, strategies as st
+from hypothesis import example, given, settings, strategies as st
 
 from proactive_logic.cli import main
 from proactive_logic.engines.reference import ReferenceEngine
 from proactive_logic.io.explicit_json import read_explicit_system
 from proactive_logic.model.conventions import NAMED
+from proactive_logic.model.system import ExplicitState, ExplicitSystem
+from proactive_logic.verify.catalogue import INF_EMPTY_ONE_STUTTER
 from proactive_logic.verify.catalogue import CATALOGUE
 from proactive_logic.verify.unbounded import Definitions
 from proactive_logic.verify.unbounded_catalogue import UNBOUNDED
@@ -48,7 +50,7 @@ def test_every_unbounded_theorem_has_its_expected_outcome_by_both_solvers(record
     for r in proved:
         assert all((a.z3, a.cvc5) == ("unsat", "unsat") for a in r.answers), r.entry.name
     for r in refuted:
-        assert [(a.z3, a.cvc5) for a in r.answers] == [("sat", "sat")]
+        assert [(a.z3, a.cvc5) for a in r.answers] == [("confirmed", "sat")]
 
 
 def test_every_true_bounded_theorem_is_proved_unbounded():
@@ -91,29 +93,58 @@ def _check(facts: list) -> str:
     return str(solver.check())
 
 
-@settings(max_examples=int(os.environ.get("PROACTIVE_REFINEMENT_EXAMPLES", 10)), deadline=None)
+def _system(des: dict, free: dict, actions: dict, lookahead: int) -> ExplicitSystem:
+    states = {n: ExplicitState(n, frozenset((n,)), Fraction(v)) for n, v in des.items()}
+    return ExplicitSystem(states, {n: frozenset(ts) for n, ts in free.items()},
+                          {a: {n: frozenset(ts) for n, ts in m.items()} for a, m in actions.items()}, lookahead)
+
+
+# the cases the conventions tell apart: a dead end (stutter), an empty look-ahead (inf {} = 1),
+# an action applicable nowhere but one state, a look-ahead beyond the free-run
+DEAD_END = _system({"x0": "1/2", "x1": "0"}, {"x0": ["x1"]}, {"a": {"x0": ["x0"]}, "b": {"x1": ["x0", "x1"]}}, 2)
+BRANCHING = _system({"x0": "1", "x1": "1/4", "x2": "3/4"}, {"x0": ["x1", "x2"], "x2": ["x2"]},
+                    {"a": {"x1": ["x2"]}}, 2)
+CONVENTIONS = {**NAMED, INF_EMPTY_ONE_STUTTER.name: INF_EMPTY_ONE_STUTTER}
+HIRR_DEGREE = Fraction(1, 2)
+
+
+@settings(max_examples=int(os.environ.get("PROACTIVE_REFINEMENT_EXAMPLES", 4)), deadline=None)
 @given(system=explicit_systems(max_states=3, max_actions=2, max_horizon=2).filter(lambda s: s.actions),
-       conventions=st.sampled_from(sorted(NAMED)), fixed=st.booleans(), data=st.data())
-def test_the_unbounded_definitions_give_the_reference_values_on_a_concrete_system(system, conventions, fixed, data):
+       conventions=st.sampled_from(sorted(CONVENTIONS)), fixed=st.booleans(), at=st.integers(0, 2))
+@example(system=DEAD_END, conventions="stutter", fixed=False, at=0)
+@example(system=DEAD_END, conventions="inf-empty-one", fixed=False, at=0)
+@example(system=DEAD_END, conventions="inf-empty-one+stutter", fixed=True, at=0)
+@example(system=BRANCHING, conventions="default", fixed=False, at=0)
+@example(system=BRANCHING, conventions="inf-empty-one", fixed=True, at=0)
+def test_the_unbounded_definitions_give_the_reference_values_on_a_concrete_system(system, conventions, fixed, at):
     """Instantiate the sorts by an explicit system's states and actions (the proofs'
     axioms, with a symbolic look-ahead, instantiated at them and at k = -1 .. K + 1; or
-    the refutations' axioms, one symbol per look-ahead up to K): they entail, for every
-    degree of the pool and for Eq, exactly the reference engine's value; they are
-    consistent with the system; and they do not entail Eq plus 1/3."""
-    conv = NAMED[conventions]
-    state = data.draw(st.sampled_from(sorted(system.states)))
+    the refutations' axioms, one symbol per look-ahead up to K): at every state they
+    entail exactly the reference engine's value of every degree of the pool, of Eq and of
+    the integrated pool's best degree (a HIRR degree of 1/2 added) -- at every state with
+    the refutations' axioms, at one (``at``) with the proofs', whose instances are many
+    more; they are consistent with the system; and they do not entail Eq plus 1/3."""
+    conv = CONVENTIONS[conventions]
     K = system.lookahead
     reference = ReferenceEngine(system, conv)
     d = Definitions(conv, lookaheads=K if fixed else None)
     facts, states, actions = d.concrete(system)
-    claims = [d.opp(o.kind, actions[o.action], states[state], o.k) == z3.RealVal(str(o.degree))
-              for o in reference.pool(state, K)]
-    eq = d.eq(states[state], K)
-    claims.append(eq == z3.RealVal(str(reference.eq(state, K))))
+    claims, eqs = [], []
+    names = sorted(system.states)
+    for state in names if fixed else [names[at % len(names)]]:
+        pool = list(reference.pool(state, K))
+        claims += [d.opp(o.kind, actions[o.action], states[state], o.k) == z3.RealVal(str(o.degree)) for o in pool]
+        eq = reference.eq(state, K)
+        eqs.append((d.eq(states[state], K), eq))
+        claims.append(eqs[-1][0] == z3.RealVal(str(eq)))
+        best = max([o.degree for o in pool] + [Fraction(0)])
+        claims.append(d.pool_max(states[state], K, extra=z3.RealVal(str(HIRR_DEGREE))) ==
+                      z3.RealVal(str(max(best, HIRR_DEGREE))))
     facts = facts + d.instances(list(states.values()), list(actions.values()), K)
     assert _check(facts) == "sat"
     assert _check(facts + [z3.Not(z3.And(claims))]) == "unsat"
-    assert _check(facts + [eq == z3.RealVal(str(reference.eq(state, K) + Fraction(1, 3)))]) == "unsat"
+    term, value = eqs[0]
+    assert _check(facts + [term == z3.RealVal(str(value + Fraction(1, 3)))]) == "unsat"
 
 
 # -- item 4: the stored artefacts -------------------------------------------------------------------

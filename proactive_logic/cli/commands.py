@@ -225,7 +225,8 @@ def cmd_prove(args: argparse.Namespace) -> int:
     if unbounded:
         store(Path(args.output_dir), [r for r in records if isinstance(r, UnboundedRecord)])
     ok = all(r.as_expected for r in records)
-    return answer(args, {"scope": args.scope, "bound": args.bound, "lookahead": args.lookahead, "horizon": args.lookahead,
+    return answer(args, {"scopes": [s for s, ran in (("unbounded", unbounded), ("bounded", bounded)) if ran],
+                         "bound": args.bound, "lookahead": args.lookahead, "horizon": args.lookahead,
                          "theorems": [r.to_json() for r in records], "all_as_expected": ok},
                   lambda: [proof_table(records), f"{len(records)} theorems, {'all as expected' if ok else 'NOT ALL AS EXPECTED'}"],
                   ok)

@@ -56,7 +56,11 @@ def _reply(request: dict) -> dict:
         raise
     if not line:
         raise SolverError("cvc5", f"the cvc5 process ended without an answer{_last_words()}")
-    got = json.loads(line)
+    try:
+        got = json.loads(line)
+    except ValueError:
+        stop()
+        raise SolverError("cvc5", f"the cvc5 process answered something else than its reply: {line[:80]!r}") from None
     if "error" in got:
         raise SolverError("cvc5", got["error"])
     return got

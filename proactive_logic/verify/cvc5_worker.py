@@ -18,6 +18,7 @@ The process ends when its input ends.
 from __future__ import annotations
 
 import json
+import os
 import signal
 import sys
 
@@ -81,6 +82,8 @@ def tables(cvc5, tm, solver, symbols, names: list) -> dict:
 
 def main() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)  # the parent decides when this process ends
+    replies = os.fdopen(os.dup(1), "w")  # the replies' own channel: whatever cvc5 prints goes to stderr
+    os.dup2(2, 1)
     import cvc5
 
     for line in sys.stdin:
@@ -89,8 +92,8 @@ def main() -> None:
             reply = answers(cvc5, request["script"], request["timeout_ms"], request.get("options"), request.get("model"))
         except Exception as error:  # cvc5 refused the script: the parent reports it
             reply = {"error": " ".join(str(error).split()) or type(error).__name__}
-        sys.stdout.write(json.dumps(reply) + "\n")
-        sys.stdout.flush()
+        replies.write(json.dumps(reply) + "\n")
+        replies.flush()
 
 
 if __name__ == "__main__":

@@ -45,6 +45,9 @@ Z3_CONFIGURATIONS = ({"auto_config": False, "smt.mbqi": False}, {})
 """z3 by E-matching alone on the axioms' patterns (its default configuration, with
 model-based instantiation, runs out of time on the pool theorems), then by default
 (E-matching alone is incomplete on, e.g., the induction bases)."""
+CONFIRMED = "confirmed"
+"""z3's part in a refutation: its degrees on cvc5's countermodel are the reference's (z3
+does not search for the countermodel itself)."""
 QUERY_TIMEOUT = 60.0
 """Seconds per solver call of an unbounded query when ``--solver-timeout`` is not given."""
 MANIFEST = "manifest.json"
@@ -207,14 +210,14 @@ def run_unbounded(entry: Unbounded, out_dir: Path, timeout: float | None = None)
                 raise SolverError("prove", f"{entry.name}: the countermodel does not replay in the reference engine")
             if not confirmed(reference, system, state, entry, timeout):
                 raise SolverError("prove", f"{entry.name}: z3's degrees on the countermodel differ from the reference's")
-            got = Answer(query, "sat", got.cvc5, got.model)
+            got = Answer(query, CONFIRMED, got.cvc5, got.model)
             output_directory(out_dir / "unbounded")
             file = str(out_dir / "unbounded" / f"{entry.name}.json")
             write_explicit_system(system, Path(file))
         answers.append(got)
         if {got.z3, got.cvc5} == {"sat", "unsat"}:
             raise SolverError("prove", f"{query.name}: z3 says {got.z3}, cvc5 says {got.cvc5}")
-        if got.cvc5 != query.expect or (query.expect == "unsat" and got.z3 != "unsat"):
+        if got.cvc5 != query.expect or got.z3 != (query.expect if query.expect == "unsat" else CONFIRMED):
             outcome = Outcome.UNKNOWN   # neither proved nor refuted with a countermodel: the query is stored
             break
     return UnboundedRecord(entry, outcome, tuple(answers), time.perf_counter() - start, file)
@@ -276,7 +279,11 @@ def store(out_dir: Path, records: list[UnboundedRecord]) -> Path:
 
 
 def recheck(directory: Path, timeout: float | None = None) -> list[dict]:
-    """Re-run both solvers on every stored query; each row with the stored and the new answers."""
+    """Re-run both solvers on every stored query; each row with the stored and the new
+    answers.  A row is reproduced when the stored answers are the expected ones and the
+    solvers give them again (for a countermodel query, cvc5's ``sat``: z3's confirmation
+    needs the catalogue's replay)."""
+    timeout = QUERY_TIMEOUT if timeout is None else timeout
     manifest_file = directory / MANIFEST
     text = read_text(manifest_file)
     try:
@@ -285,18 +292,29 @@ def recheck(directory: Path, timeout: float | None = None) -> list[dict]:
         raise InputError(str(manifest_file), None, f"not JSON: {error}") from None
     if not isinstance(manifest, dict) or manifest.get("format") != FORMAT:
         raise InputError(str(manifest_file), "format", f"expected {FORMAT!r}")
+    entries = manifest.get("queries")
+    if not isinstance(entries, list):
+        raise InputError(str(manifest_file), "queries", "expected a list of queries")
+    allowed = {**CVC5_PROVE, **CVC5_REFUTE}
     rows = []
-    for i, entry in enumerate(manifest.get("queries", [])):
+    for i, entry in enumerate(entries):
+        where = f"queries[{i}]"
         if not (isinstance(entry, dict) and isinstance(entry.get("query"), str) and entry.get("expect") in ("sat", "unsat")
-                and "/" not in entry["query"] and entry["query"].endswith(".smt2")):
-            raise InputError(str(manifest_file), f"queries[{i}]", "expected a query file name (.smt2, in this "
-                                                                  "directory) and its expected answer")
+                and "/" not in entry["query"] and entry["query"].endswith(".smt2")
+                and isinstance(entry.get("z3"), str) and isinstance(entry.get("cvc5"), str)):
+            raise InputError(str(manifest_file), where, "expected a query file name (.smt2, in this directory), "
+                                                        "its expected answer and z3's and cvc5's answers")
+        options = entry.get("cvc5_options", {})
+        if not (isinstance(options, dict) and all(allowed.get(k) == v for k, v in options.items())):
+            raise InputError(str(manifest_file), f"{where}.cvc5_options",
+                             f"only {', '.join(f'{k}={v}' for k, v in allowed.items())} are run")
+        expect = entry["expect"]
         text = read_text(directory / entry["query"])
-        query = Query(entry["query"], text, entry["expect"], entry.get("cvc5_options", {}))
-        cvc5 = cvc5_process.reply(text, _milliseconds(timeout), query.options)["answers"]
-        z3_answer = _z3_answer(text, timeout) if query.expect == "unsat" else "-"
-        rows.append({"query": entry["query"], "stored": [entry["z3"], entry["cvc5"]],
-                     "now": [z3_answer, cvc5[-1] if cvc5 else "-"],
-                     "reproduced": (entry["cvc5"] == (cvc5[-1] if cvc5 else "-")
-                                    and (query.expect != "unsat" or entry["z3"] == z3_answer))})
+        cvc5 = cvc5_process.reply(text, _milliseconds(timeout), options)["answers"]
+        now_cvc5 = cvc5[-1] if cvc5 else "-"
+        now_z3 = _z3_answer(text, timeout) if expect == "unsat" else entry["z3"]
+        stored_ok = entry["cvc5"] == expect and entry["z3"] == (expect if expect == "unsat" else CONFIRMED)
+        rows.append({"query": entry["query"], "expect": expect, "stored": [entry["z3"], entry["cvc5"]],
+                     "now": [now_z3 if expect == "unsat" else "-", now_cvc5],
+                     "reproduced": stored_ok and now_cvc5 == entry["cvc5"] and now_z3 == entry["z3"]})
     return rows
