@@ -36,6 +36,7 @@ from ..io.files import output_directory, read_text, write_atomically
 from ..model.system import ExplicitState, ExplicitSystem
 from ..vocabulary import Outcome
 from . import cvc5_process
+from .prover import _milliseconds as milliseconds
 from .unbounded import Definitions
 from .unbounded_catalogue import At, Unbounded
 
@@ -121,7 +122,7 @@ def _z3_answer(text: str, timeout: float | None) -> str:
         for name, value in options.items():
             solver.set(name, value)
         if timeout is not None:
-            solver.set("timeout", max(1, int(timeout * 1000)))
+            solver.set("timeout", milliseconds(timeout))
         try:
             solver.from_string(text)
         except z3.Z3Exception as error:
@@ -133,7 +134,7 @@ def _z3_answer(text: str, timeout: float | None) -> str:
 
 
 def _milliseconds(timeout: float | None) -> int | None:
-    return None if timeout is None else max(1, int(timeout * 1000))
+    return None if timeout is None else milliseconds(timeout)
 
 
 def answer(query: Query, timeout: float | None, model: bool = False) -> Answer:
