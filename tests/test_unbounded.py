@@ -206,3 +206,10 @@ def test_the_proofs_des_changes_are_the_codes(mode, d, e):
     value = lambda term: z3.simplify(term).as_fraction()  # noqa: E731
     q = lambda x: z3.RealVal(str(x))  # noqa: E731
     assert (value(decrease(q(d), q(e))), value(increase(q(d), q(e)))) == (change.decrease(d), change.increase(d))
+
+
+def test_prove_writes_over_its_own_earlier_artefacts(tmp_path, capsys):
+    for _ in range(2):  # the second run reads the first's manifest and replaces it
+        assert main(["prove", "--scope", "unbounded", "--theorem", "k-zero-is-opp0", "--output-dir", str(tmp_path)]) == 0
+    manifest = json.loads((tmp_path / "unbounded" / "manifest.json").read_text())
+    assert [q["theorem"] for q in manifest["queries"]] == ["k-zero-is-opp0"]

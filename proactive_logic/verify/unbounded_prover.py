@@ -261,11 +261,11 @@ def store(out_dir: Path, records: list[UnboundedRecord]) -> Path:
     output_directory(directory)
     manifest_file = directory / MANIFEST
     kept: list = []
-    if manifest_file.is_file():
-        try:
-            old = json.loads(read_text(manifest_file))
+    if manifest_file.is_file() and not manifest_file.is_symlink():
+        try:  # this command's own earlier output, about to be replaced: not one of its inputs
+            old = json.loads(manifest_file.read_text())
             kept = old.get("queries", []) if isinstance(old, dict) and old.get("format") == FORMAT else []
-        except (ValueError, InputError):
+        except (OSError, ValueError):
             kept = []
     names = {r.entry.name for r in records}
     kept = [q for q in kept if isinstance(q, dict) and q.get("theorem") not in names]
