@@ -1,7 +1,7 @@
 """A progress bar on standard error, for work that takes more than a couple of seconds.
 
 It draws only when standard error is a terminal, and only once the work has
-run for ``delay`` seconds (2 by default), so quick commands, pipes, files and
+run for ``delay`` seconds (2 by default, or ``PROACTIVE_PROGRESS_DELAY``), so quick commands, pipes, files and
 CI logs never see it.  A background ticker redraws it twice a second, so a
 single long item (one proof at a large bound, the planner calls of a loop)
 still shows time passing; it erases itself when done.  ``done/total`` counts
@@ -10,6 +10,8 @@ finished items; the note names the one in progress.
 
 from __future__ import annotations
 
+import os
+import shutil
 import sys
 import threading
 import time
@@ -19,16 +21,18 @@ T = TypeVar("T")
 
 WIDTH = 28
 LINE = 100
+"""The longest bar line; one column less than the terminal when it is narrower."""
 
 
 class Progress:
-    def __init__(self, total: int, what: str, stream: TextIO | None = None, delay: float = 2.0,
+    def __init__(self, total: int, what: str, stream: TextIO | None = None, delay: float | None = None,
                  enabled_here: bool = True, tick: float = 0.5) -> None:
         self.total = max(total, 1)
         self.what = what
         self.stream = stream if stream is not None else sys.stderr
         self.enabled = enabled_here and bool(getattr(self.stream, "isatty", lambda: False)())
-        self.delay = delay
+        self.line = max(20, min(LINE, shutil.get_terminal_size((LINE + 1, 24)).columns - 1))
+        self.delay = delay if delay is not None else _delay()
         self.tick = tick
         self.start = time.monotonic()
         self.done = 0
@@ -84,11 +88,11 @@ class Progress:
             return
         filled = WIDTH * self.done // self.total
         bar = "#" * filled + "." * (WIDTH - filled)
-        line = f"\r{self.what} [{bar}] {self.done}/{self.total} {elapsed:.0f} s {self.note}"[:LINE]
+        line = f"{self.what} [{bar}] {self.done}/{self.total} {elapsed:.0f} s {self.note}"[: self.line]
         with self._lock:
             if self._stop.is_set():
                 return
-            self.stream.write(line.ljust(LINE))
+            self.stream.write("\r" + line.ljust(self.line))
             self.stream.flush()
             self.drawn = True
 
@@ -96,7 +100,15 @@ class Progress:
         with self._lock:
             self._stop.set()
             if self.drawn:
-                self.stream.write("\r" + " " * LINE + "\r")
+                self.stream.write("\r" + " " * self.line + "\r")
                 self.stream.flush()
         if self._thread is not None:
             self._thread.join()
+
+
+def _delay() -> float:
+    """``PROACTIVE_PROGRESS_DELAY`` seconds (default 2): how long work runs before its bar shows."""
+    try:
+        return max(0.0, float(os.environ.get("PROACTIVE_PROGRESS_DELAY", "2")))
+    except ValueError:
+        return 2.0

@@ -112,3 +112,12 @@ class Outcome(StrEnum):
 def words(values: Iterable[str]) -> str:
     """``a, b, c``: the spellings of an enum (or any choices) for messages and help."""
     return ", ".join(str(v) for v in values)
+
+
+NO_INTENTION = "none"
+"""How every table and answer writes "no unique intention" (the paper's tables write "?")."""
+
+
+def count(n: int, word: str, plural: str | None = None) -> str:
+    """``1 theorem``, ``2 theorems``, ``1,124 states``: a number and its noun, agreed."""
+    return f"{n:,} {word if n == 1 else plural or word + 's'}"

@@ -97,25 +97,25 @@ def scenario_copy(tmp_path, file="scenario.toml", old=None, new=None):
 
 SCENARIO_CASES = {
     "malformed-toml": ("scenario.toml", 'lookahead = 2', "lookahead = = 2", ["scenario.toml", "malformed TOML", "line"]),
-    "unknown-predicate": ("scenario.toml", 'if = ["breakfast(user)"]', 'if = ["brekfast(user)"]', ["free_run[0].if[0]", "unknown predicate 'brekfast'"]),
+    "unknown-predicate": ("scenario.toml", 'if = ["breakfast(user)"]', 'if = ["brekfast(user)"]', ["free_run.breakfast_ends.if[0]", "unknown predicate 'brekfast'"]),
     "unknown-object": ("scenario.toml", '"gathered(compass)", "gathered(water_bottle)", "outside(user)"]', '"gathered(kompass)"]', ["goals.hiking[1]", "unknown object 'kompass'"]),
-    "wrong-arity": ("scenario.toml", 'if = ["dishes_dirty"]', 'if = ["dishes_dirty(user)"]', ["free_run[2].if[0]", "takes 0 argument"]),
-    "des-out-of-range": ("scenario.toml", 'des = "0.4"', 'des = "4"', ["desirability.rule[3].des", "outside [0, 1]"]),
-    "des-float": ("scenario.toml", 'des = "0.4"', "des = 0.4", ["desirability.rule[3].des", "floats are not exact"]),
+    "wrong-arity": ("scenario.toml", 'if = ["dishes_dirty"]', 'if = ["dishes_dirty(user)"]', ["free_run.human_cleans.if[0]", "takes 0 argument"]),
+    "des-out-of-range": ("scenario.toml", 'des = "0.4"', 'des = "4"', ["desirability.rule.outdoors_in_rain.des", "outside [0, 1]"]),
+    "des-float": ("scenario.toml", 'des = "0.4"', "des = 0.4", ["desirability.rule.outdoors_in_rain.des", "floats are not exact"]),
     "unknown-scheme-action": ("scenario.toml", 'action = "warn"', 'action = "shout"', ["schemes.warn.action", "unknown PDDL action 'shout'"]),
     "unknown-state-in-run": ("scenario.toml", 'states = ["s0", "s1.0"', 'states = ["s0", "s1.9"', ["runs[0].states[1]", "unknown state 's1.9'"]),
     "negative-lookahead": ("scenario.toml", "lookahead = 2", "lookahead = -2", ["lookahead", ">= 0"]),
     "negative-horizon": ("scenario.toml", "lookahead = 2", "horizon = -2", ["horizon", ">= 0"]),  # the old spelling
     "both-spellings": ("scenario.toml", "lookahead = 2", "lookahead = 2\nhorizon = 2", ["horizon", "not both"]),
     "unknown-key": ("scenario.toml", "[clock]\natom", "[clock]\nclock_speed = 2\natom", ["clock.clock_speed", "unknown key"]),
-    "unbound-variable": ("scenario.toml", 'if = ["brought(?o)"]', 'if = ["!brought(?o)"]', ["desirability.rule[0].if[0]", "variable ?o"]),
+    "unbound-variable": ("scenario.toml", 'if = ["brought(?o)"]', 'if = ["!brought(?o)"]', ["desirability.rule.unrequested_fetch.if[0]", "variable ?o"]),
     "empty-outcomes": ("scenario.toml", 'outcomes = [["!dishes_dirty", "!dishes_half_dirty"],\n            ["!dishes_dirty", "dishes_half_dirty"]]', "outcomes = []", ["schemes.clean.outcomes", "non-empty"]),
-    "bad-atom-syntax": ("scenario.toml", 'if = ["dishes_dirty"]', 'if = ["dishes dirty("]', ["free_run[2].if[0]", "not an atom"]),
+    "bad-atom-syntax": ("scenario.toml", 'if = ["dishes_dirty"]', 'if = ["dishes dirty("]', ["free_run.human_cleans.if[0]", "not an atom"]),
     "malformed-domain": ("domain.pddl", "(:action warn", "(:action warn (((", ["domain.pddl", "cannot read PDDL"]),
     "malformed-problem": ("problem.pddl", "(:init", "(:inot", ["problem.pddl", "cannot read PDDL"]),
     "unknown-pddl-type": ("problem.pddl", "- weather)", "- weathr)", ["problem.pddl", "undefined name 'weathr'"]),
     "other-domain": ("problem.pddl", "(:domain hiking)", "(:domain cooking)", ["problem.pddl", "line 4", "'cooking'"]),
-    "des-underscore": ("scenario.toml", 'des = "0.4"', 'des = "0_4"', ["desirability.rule[3].des", "not a decimal"]),
+    "des-underscore": ("scenario.toml", 'des = "0.4"', 'des = "0_4"', ["desirability.rule.outdoors_in_rain.des", "not a decimal"]),
     "domain-is-a-directory": ("scenario.toml", 'domain = "domain.pddl"', 'domain = "."', ["is a directory"]),
 }
 

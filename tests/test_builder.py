@@ -37,7 +37,7 @@ def test_a_mistake_is_reported_in_the_written_file(tmp_path):
     b = tiny().des_rule("bad", ["flying"], "0.5")
     with pytest.raises(InputError) as error:
         b.load(tmp_path / "bad")
-    assert "scenario.toml" in str(error.value) and "desirability.rule[1].if" in str(error.value)
+    assert "scenario.toml" in str(error.value) and "desirability.rule.bad.if" in str(error.value)
 
 
 def test_the_toml_is_the_format(tmp_path):

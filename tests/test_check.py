@@ -225,15 +225,19 @@ def test_check_exit_codes_json_and_trace_file(tmp_path, capsys):
     assert main(["check", str(HIKING), "--policy", "eqm", "--property", WARNED, "--trace-out", str(held)]) == 0
     assert not held.exists()
     text = capsys.readouterr().out
-    assert text.startswith("holds: ") and "24 trace(s)" in text
+    assert text.startswith("holds: ") and "24 traces" in text
 
 
-def test_check_counterexample_table(capsys):
+def test_check_counterexample_table(capsys, monkeypatch):
+    monkeypatch.setenv("COLUMNS", "250")  # cells whole (narrow terminals: test_cli's width tests)
     assert main(["check", str(HIKING), "--policy", "hirr", "--property", WARNED, "--checker", "explicit"]) == 1
     text = capsys.readouterr().out
     assert "violated" in text and "replayed by the reference simulator" in text
+    lines = text.splitlines()
+    top = next(i for i, line in enumerate(lines) if line.startswith("step "))
+    header = " ".join(lines[top:next(i for i in range(top, len(lines)) if lines[i].startswith("-----"))])
     for column in ("step", "state", "changed", "Des", "Eq", "robot", "formula"):
-        assert column in text.splitlines()[2]
+        assert column in header
     assert "current_weather(hail) is true" in text and "HIRR Opp_0, degree 0.5" in text
 
 
@@ -284,7 +288,8 @@ def test_check_all_reports_a_wrong_expectation(tmp_path, capsys):
     file.write_text('format = "proactive-logic/properties@1"\n[[property]]\nname = "x"\n'
                     'formula = "G !(outside(user) & current_weather(hail))"\n[[property.expect]]\nnone = "holds"\n')
     assert main(["check", str(HIKING), "--all", "--properties", str(file)]) == 1
-    assert "EXPECTED HOLDS" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "NOT AS EXPECTED" in out and "| holds" in out
 
 
 def test_facts_out_runs_with_nothing_but_clingo(tmp_path, capsys):

@@ -97,8 +97,7 @@ def test_help_of_every_subcommand(capsys):
 
 @pytest.mark.parametrize("example", [e for examples in EXAMPLES.values() for e in examples])
 def test_every_help_example_runs(example, tmp_path, monkeypatch, capsys):
-    monkeypatch.chdir(tmp_path)
-    (tmp_path / "examples").symlink_to(HIKING.parent)
+    monkeypatch.chdir(tmp_path)  # outside the clone: built-in examples by name
     command, _, comment = example.partition("#")
     expected = int(comment.split("exit")[1].strip()) if "exit" in comment else 0
     argv = shlex.split(command)

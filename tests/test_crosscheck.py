@@ -1,11 +1,14 @@
 """`proactive crosscheck`, `--engine`, `export-facts`, and the solvers' failures."""
 
 import json
+import shlex
 import subprocess
 import sys
 from fractions import Fraction
 
 import pytest
+
+from proactive_logic.io.resources import encoding
 
 from conftest import HIKING, ROOT
 from proactive_logic.cli import commands as cli
@@ -67,7 +70,7 @@ def test_a_mismatch_is_printed_and_exits_1(tmp_path, capsys, monkeypatch):
     (m,) = out["mismatches"]
     assert m["state"] == "s1" and m["type"] == 0 and m["k"] == 0 and set(m["values"]) == {"reference", "broken"}
     assert main(["crosscheck", str(path), "--engines", "reference,broken"]) == 1
-    assert "1 mismatch(es)" in capsys.readouterr().out
+    assert "compared: 1 mismatch\n" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize("engine", ["asp", "smt"])
@@ -122,7 +125,12 @@ def test_export_facts_runs_with_the_plain_clingo_application(tmp_path, capsys):
     facts = tmp_path / "hiking.lp"
     assert main(["export-facts", str(HIKING), "-o", str(facts)]) == 0
     header = facts.read_text().splitlines()[1]
-    assert header.startswith("% run: python -m clingo encodings/asp/eqm.lp")
+    assert header.startswith("% run: python -m clingo ")
+    # the hint runs as printed from any directory: it names the installed encoding's real path
+    command = shlex.split(header[len("% run: "):])
+    assert command[3] == str(encoding("asp/eqm.lp"))
+    proc = subprocess.run([sys.executable, *command[1:], "--outf=2"], capture_output=True, text=True, cwd=tmp_path)
+    assert json.loads(proc.stdout)["Result"] == "SATISFIABLE", proc.stderr
     values = clingo_values(["encodings/asp/eqm.lp"], facts, 2, 100)
     assert 'opp(5,"warn","s2.0",2,100,100)' in values and 'eq("s2.0",0)' in values
     factored = tmp_path / "s20.lp"

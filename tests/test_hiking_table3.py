@@ -56,7 +56,8 @@ def test_table3_through_the_command(capsys):
         assert (step["chosen"]["action"], step["chosen"]["k"]) == (row["chosen"]["action"], row["chosen"]["k"])
 
 
-def test_readable_table_groups_like_the_paper(capsys):
+def test_readable_table_groups_like_the_paper(capsys, monkeypatch):
+    monkeypatch.setenv("COLUMNS", "250")  # cells whole
     assert main(["run", str(HIKING)]) == 0
     out = capsys.readouterr().out
     assert "Opp_{3,4,5,6}(gather(any), s, 1) = 0.01" in out

@@ -72,7 +72,7 @@ def test_a_wrong_expectation_fails_the_command(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(catalogue, "CATALOGUE", wrong)
     assert main(["prove", "--theorem", "desirable-state-in-equilibrium", "--scope", "bounded",
                  "--output-dir", str(tmp_path)]) == 1
-    assert "EXPECTED PROVED" in capsys.readouterr().out
+    assert "NOT AS EXPECTED" in capsys.readouterr().out
 
 
 def test_refuted_raises_with_the_countermodel(tmp_path):

@@ -24,4 +24,4 @@ def test_a_mismatch_is_reported_and_exits_1(tmp_path, capsys):
     paper.write_text(text.replace(old, 'hirr = [{ action = "gather(water_bottle)", degree = "0.6" }]'))
     assert main(["reproduce", str(target)]) == 1
     out = capsys.readouterr().out
-    assert "MISMATCH" in out and "1 mismatch(es)" in out
+    assert any(line.rstrip().endswith("| NO") for line in out.splitlines()) and "1 mismatch\n" in out

@@ -25,7 +25,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"proactive-logic {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
-    for add in (_opps, _run, _recognize, _reproduce, _crosscheck, _check, _graph, _export_facts, _prove, _export):
+    for add in (_opps, _run, _recognize, _reproduce, _crosscheck, _check, _graph, _export_facts, _prove, _export,
+                _scenarios):
         add(sub)
     return parser
 
@@ -33,9 +34,10 @@ def build_parser() -> argparse.ArgumentParser:
 def _opps(sub) -> None:
     p = subcommand(sub, "opps", "opportunities, Eq and EqM's choice at a state",
                    "Every inferred opportunity Opp_i(a, s, k) > 0, Eq(s, K) and the chosen one.")
-    p.add_argument("system", metavar="SYSTEM", help="explicit-system JSON file or scenario directory")
-    which = p.add_mutually_exclusive_group(required=True)
-    which.add_argument("--state", metavar="S", help="the state to evaluate (a scenario's named state)")
+    p.add_argument("system", metavar="SYSTEM", help="explicit-system JSON file, scenario directory or built-in scenario name")
+    which = p.add_mutually_exclusive_group()
+    which.add_argument("--state", metavar="S", help="the state to evaluate (a scenario's named state; "
+                                                    "default: the scenario's initial state)")
     which.add_argument("--all-states", action="store_true", help="every state (a scenario's named states)")
     lookahead_option(p)
     engine_and_json(p)
@@ -87,7 +89,7 @@ def _crosscheck(sub) -> None:
     p = subcommand(sub, "crosscheck", "every EqM value by every engine, compared",
                    "Every Opp_i(a, s, k), Eq(s, K) and the chosen opportunity at every state, by each engine; "
                    "exit 1 on any mismatch.")
-    p.add_argument("system", metavar="SYSTEM_OR_SCENARIO", help="explicit-system JSON file or scenario directory")
+    p.add_argument("system", metavar="SYSTEM_OR_SCENARIO", help="explicit-system JSON file, scenario directory or built-in scenario name")
     p.add_argument("--engines", metavar="LIST",
                    help=f"comma-separated, first is the baseline (default: reference,asp,smt; scenarios also "
                         f"asp-factored); from {words(EngineName)}")
@@ -109,7 +111,8 @@ def _check(sub) -> None:
     what.add_argument("--all", action="store_true",
                       help="every property of the properties file, each against its expected outcomes; exit 1 if one differs")
     p.add_argument("--policy", choices=tuple(PolicyName),
-                   help=f"{words(PolicyName)} (with --all: only this one)")
+                   help=f"whose closed loop: {words(PolicyName)}; required with --property (with --all: only the "
+                        f"expectations of this policy)")
     p.add_argument("--properties", metavar="FILE", help="with --all: the file (default: SCENARIO/properties.toml)")
     p.add_argument("-H", "--length", "--horizon", dest="length", type=bounded(MAX_LENGTH), metavar="H",
                    help="traces of at most H steps (default: to the end of the free-run; the loop must then be "
@@ -152,9 +155,11 @@ def _graph(sub) -> None:
 def _export_facts(sub) -> None:
     p = subcommand(sub, "export-facts", "write ASP facts for the plain clingo executable (see encodings/README.md)",
                    "Write the system as facts for encodings/asp/eqm.lp (explicit) or factored.lp + eqm.lp (factored).")
-    p.add_argument("system", metavar="SYSTEM", help="explicit-system JSON file or scenario directory")
+    p.add_argument("system", metavar="SYSTEM", help="explicit-system JSON file, scenario directory or built-in scenario name")
     p.add_argument("-o", "--output", required=True, metavar="FILE", help="output file ('-' for standard output)")
-    p.add_argument("--encoding", choices=tuple(AspEncoding), default=AspEncoding.EXPLICIT)
+    p.add_argument("--encoding", choices=tuple(AspEncoding), default=AspEncoding.EXPLICIT,
+                   help="explicit (default): every state listed, for eqm.lp; factored: the scenario's rules, "
+                        "for factored.lp + eqm.lp, one state (--state)")
     p.add_argument("--state", metavar="S", help="the state to evaluate (default: all; required for factored)")
     lookahead_option(p)
     p.set_defaults(func=commands.cmd_export_facts)
@@ -175,9 +180,10 @@ def _prove(sub) -> None:
                         "their answers with the stored ones, without the catalogue")
     p.add_argument("--bound", type=positive, default=4, metavar="N", help="systems of up to N states (default: 4)")
     lookahead_option(p, default=3, help="look-aheads up to K (default: 3; --horizon is the old spelling)")
-    p.add_argument("--output-dir", default="proofs-out", metavar="DIR",
+    p.add_argument("--output-dir", metavar="DIR",
                    help="where counterexamples (.json), unknown queries (.smt2) and the unbounded "
-                        "proofs' queries and answers (unbounded/) go (default: proofs-out)")
+                        "proofs' queries and answers (unbounded/) go (default: a new temporary directory, "
+                        "named in the answer)")
     solver_timeout_option(p)
     json_option(p)
     p.set_defaults(func=commands.cmd_prove)
@@ -186,7 +192,16 @@ def _prove(sub) -> None:
 def _export(sub) -> None:
     p = subcommand(sub, "export", "write a scenario's compiled system as explicit-system JSON",
                    "Write the states EqM needs at the scenario's named states (look-ahead K) as explicit-system JSON.")
-    p.add_argument("scenario", metavar="SCENARIO", help="scenario directory")
+    p.add_argument("scenario", metavar="SCENARIO", help="scenario directory or built-in scenario name")
     p.add_argument("-o", "--output", required=True, metavar="FILE", help="output file ('-' for standard output)")
     lookahead_option(p)
     p.set_defaults(func=commands.cmd_export)
+
+
+def _scenarios(sub) -> None:
+    p = subcommand(sub, "scenarios", "the built-in examples, which every command takes by name",
+                   "The scenarios and PDDL examples shipped with proactive-logic. Wherever a command takes a "
+                   "scenario, a system or a file, a built-in example's name works too (hiking, "
+                   "breakfast/domain.pddl) unless a file or directory of that name exists here.")
+    json_option(p)
+    p.set_defaults(func=commands.cmd_scenarios)

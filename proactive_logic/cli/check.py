@@ -12,14 +12,15 @@ from pathlib import Path
 
 from ..errors import ExitCode, InputError, one_line
 from ..io.files import check_writable, distinct_outputs
-from ..io.resources import builtin_scenario
+from ..io.resources import builtin_scenario, resolve
 from ..loop.check import check, check_vocabulary, mentions_intention
 from ..loop.closed_loop import ClosedLoop, Policy, loop_of
 from ..loop.properties import PROPERTIES_FILE, Expectation, Property, read_properties
 from ..ltlf.syntax import parse
 from ..progress import Progress
 from ..report.loop import counterexample_table, trace_json, verdict_json, verdict_line
-from ..report.table import render
+from ..report.table import count, render, with_legend
+from ..report.table import verdict as as_expected
 from ..scenario.loading import Loaded, load
 from .common import answer, conventions_of, engine_of, pipeline_of, print_json, start_of, write_output
 
@@ -127,7 +128,7 @@ def _jobs(loaded: Loaded, loops: Loops, file: Path, properties: list[Property], 
 
 def _check_all(loaded: Loaded, loops: Loops, args: argparse.Namespace) -> int:
     if args.properties:
-        file = Path(args.properties)
+        file = resolve(args.properties)
     elif loaded.scenario is not None:
         file = loaded.scenario.directory / PROPERTIES_FILE
     else:
@@ -145,10 +146,14 @@ def _check_all(loaded: Loaded, loops: Loops, args: argparse.Namespace) -> int:
             ok = ok and good
             records.append({"property": prop.name, "says": prop.says, "expected": e.outcome, "as_expected": good,
                             "start": job.start, **verdict_json(loaded.system, verdict, loaded.source, job.start)})
-            rows.append([prop.name, verdict.policy, job.start, str(verdict.lookahead), str(verdict.length),
-                         verdict.word + ("" if good else f" (EXPECTED {e.outcome.upper()})"), str(verdict.traces),
-                         str(verdict.states), f"{verdict.seconds:.2f} s"])
+            rows.append([prop.name, verdict.policy, f"{job.start}, {verdict.lookahead}, {verdict.length}", e.outcome,
+                         verdict.word, as_expected(good), f"{verdict.traces:,}, {verdict.states:,}",
+                         f"{verdict.explore_seconds:.2f}+{verdict.search_seconds:.2f} s"])
     return answer(args, {"source": loaded.source, "properties": str(file), "checks": records, "all_as_expected": ok},
-                  lambda: [f"{file}: {len(properties)} properties, {len(records)} checks",
-                           render(["property", "policy", "from", "K", "H", "verdict", "traces", "states", "time"], rows),
+                  lambda: [f"{file}: {count(len(properties), 'property', 'properties')}, {count(len(records), 'check')}",
+                           with_legend(render(["property", "policy", "from, K, H", "expected", "outcome", "verdict",
+                                               "traces, states", "time: loop+check"], rows, keep=(5,)),
+                                       "from: the start state; K: EqM's look-ahead; H: the traces' length; loop: "
+                                       "exploring the closed loop (the policy deciding, HIRR planning); check: the "
+                                       "checker's search"),
                            "all as expected" if ok else "NOT ALL AS EXPECTED"], ok)

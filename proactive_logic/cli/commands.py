@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 import shlex
 import sys
+import tempfile
 from pathlib import Path
 
 from ..engines.protocol import make_engine, prepare
@@ -14,16 +15,16 @@ from ..errors import ExitCode, InputError, one_line
 from ..hirr.files import recognize_files
 from ..io.explicit_json import dumps_explicit_system
 from ..io.files import check_writable, output_directory, write_atomically
-from ..io.resources import builtin_scenario
+from ..io.resources import builtin_examples, builtin_scenario, encoding, resolve
 from ..pipeline.decision import MODES
 from ..progress import Progress
 from ..report.recognition import recognition_lines
 from ..report.decisions import decision_table, evaluation_json, evaluation_table, reproduction_table, step_json
-from ..report.table import render
+from ..report.table import count, fill, render
 from ..scenario.loading import load, load_scenario
 from ..scenario.system import ScenarioSystem
 from ..verify.crosscheck import crosscheck
-from ..verify.reproduce import reproduce
+from ..verify.reproduce import TABLES, reproduce
 from ..vocabulary import CROSSCHECK_ENGINES, AspEncoding, EngineName, PictureFormat, words
 from .common import answer, conventions_of, engine_of, lookahead_of, pipeline_of, print_json, start_of, write_output
 
@@ -32,14 +33,14 @@ def cmd_opps(args: argparse.Namespace) -> int:
     loaded = load(args.system)
     lookahead = lookahead_of(loaded, args)
     engine = engine_of(loaded, args)
-    states = loaded.all_states() if args.all_states else [loaded.state(args.state)]
+    states = loaded.all_states() if args.all_states else [loaded.state(start_of(loaded, args))]
     prepare(engine, states, lookahead)
     evaluations = [engine.evaluate(s, lookahead) for s in states]
     if args.json:
         objects = [evaluation_json(loaded.system, ev, engine.name) for ev in evaluations]
         print_json({"states": objects} if args.all_states else objects[0])
     else:
-        print(f"{loaded.source}: K = {lookahead}, engine {engine.name}")
+        print(fill(f"{loaded.source}: K = {lookahead}, engine {engine.name}"))
         print(evaluation_table(loaded, [(loaded.system.label(ev.state), ev) for ev in evaluations]))
     return ExitCode.OK
 
@@ -51,18 +52,25 @@ def cmd_run(args: argparse.Namespace) -> int:
     lookahead = lookahead_of(loaded, args)
     pipeline = pipeline_of(loaded, args)
     modes = [args.mode] if args.mode else list(MODES)
+    runs = [(mode, scenario.run(args.run, mode)) for mode in modes]
+    decided = []
+    with Progress(sum(len(run.states) for _, run in runs), "run") as progress:
+        for mode, run in runs:
+            states = [loaded.state(label) for label in run.states]
+            steps = []
+            for i, (label, s) in enumerate(zip(run.states, states)):
+                progress.working_on(f"mode {mode}, state {label}" + _planned(pipeline))
+                steps.append((label, pipeline.decide(s, mode, lookahead, tuple(states[: i + 1]))))
+                progress.advance()
+            decided.append((mode, run, steps))
     documents = []
-    for mode in modes:
-        run = scenario.run(args.run, mode)
-        states = [loaded.state(label) for label in run.states]
-        steps = [(label, pipeline.decide(s, mode, lookahead, tuple(states[: i + 1])))
-                 for i, (label, s) in enumerate(zip(run.states, states))]
+    for mode, run, steps in decided:
         if args.json:
             documents.append(
                 {"scenario": scenario.name, "mode": mode, "steps": [step_json(loaded.system, l, d) for l, d in steps]}
             )
         else:
-            print(f"{scenario.name}: mode {mode}, run {run.label}, K = {lookahead}")
+            print(fill(f"{scenario.name}: mode {mode}, run {run.label}, K = {lookahead}"))
             print(decision_table(loaded, steps))
             print()
     if args.json:
@@ -70,22 +78,34 @@ def cmd_run(args: argparse.Namespace) -> int:
     return ExitCode.OK
 
 
+def _planned(pipeline) -> str:
+    """What HIRR's planner has done so far, for a progress bar's note."""
+    stats = pipeline.planner.stats
+    return f" ({count(stats.queries, 'plan')} computed, {stats.seconds:.1f} s planning)" if stats.queries else ""
+
+
 def cmd_recognize(args: argparse.Namespace) -> int:
-    result = recognize_files(args.domain, args.problem, args.goals, args.observations, args.planner,
-                             args.planner_timeout, args.method, args.beta, args.priors)
+    given = [None if f is None else str(resolve(f)) for f in (args.domain, args.problem, args.goals, args.observations,
+                                                              args.priors)]  # a built-in example's files by name
+    domain, problem, goals, observations, priors = given
+    result = recognize_files(domain, problem, goals, observations, args.planner, args.planner_timeout, args.method,
+                             args.beta, priors)
     if args.json:
         print_json(result)
     else:
-        print("\n".join(recognition_lines(result)))
+        print(fill("\n".join(recognition_lines(result))))
     return ExitCode.OK
 
 
 def cmd_reproduce(args: argparse.Namespace) -> int:
     loaded = load_scenario(args.scenario)
-    cells = reproduce(loaded, pipeline_of(loaded, args))
+    pipeline = pipeline_of(loaded, args)
+    with Progress(len(TABLES), "reproduce") as progress:
+        cells = reproduce(loaded, pipeline, lambda table: progress.working_on(f"{table}{_planned(pipeline)}"),
+                          progress.advance)
     bad = sum(not c.match for c in cells)
     return answer(args, {"cells": [c.to_json() for c in cells], "mismatches": bad},
-                  lambda: [reproduction_table(cells), f"{len(cells)} cells compared, {bad} mismatch(es)"], not bad)
+                  lambda: [reproduction_table(cells), f"{count(len(cells), 'cell')} compared, {count(bad, 'mismatch', 'mismatches')}"], not bad)
 
 
 def cmd_crosscheck(args: argparse.Namespace) -> int:
@@ -102,8 +122,8 @@ def cmd_crosscheck(args: argparse.Namespace) -> int:
 
     def text() -> list[str]:
         lines = [f"{loaded.source}: K = {lookahead}, engines {', '.join(report.engines)}",
-                 f"{report.states} states, {report.quantities} quantities (every Opp_i(a, s, k), Eq and the choice), "
-                 f"{report.values} values compared: {len(report.mismatches)} mismatch(es)"]
+                 f"{count(report.states, 'state')}, {count(report.quantities, 'quantity', 'quantities')} (every Opp_i(a, s, k), Eq and the choice), "
+                 f"{count(report.values, 'value')} compared: {count(len(report.mismatches), 'mismatch', 'mismatches')}"]
         if report.mismatches:
             rows = [[m.state, m.action or "-", m.kind, "-" if m.k is None else str(m.k),
                      "\n".join(f"{e}: {v}" for e, v in m.values.items())] for m in report.mismatches]
@@ -135,7 +155,14 @@ def cmd_graph(args: argparse.Namespace) -> int:
             raise InputError(loaded.source, "--run", "observed runs are a scenario's; this is an explicit system")
         run = loaded.scenario.run(args.run)
         lookahead = lookahead_of(loaded, args)
-        overlay = run_overlay(loaded, pipeline_of(loaded, args), run, lookahead)
+        pipeline = pipeline_of(loaded, args)
+        if run.mode is not None:  # decided here, with progress; the overlay finds them in the pipeline's caches
+            with Progress(len(run.states), "graph") as progress:
+                for label in run.states:
+                    progress.working_on(f"mode {run.mode}, state {label}{_planned(pipeline)}")
+                    pipeline.decide(loaded.state(label), run.mode, lookahead)
+                    progress.advance()
+        overlay = run_overlay(loaded, pipeline, run, lookahead)
         overlay_title = f"observed run {run.label}" + (f", the robot's choices in mode {run.mode} (K = {lookahead})"
                                                        if run.mode else "")
         title = f"{name}: observed run {run.label}"
@@ -164,7 +191,7 @@ def cmd_export_facts(args: argparse.Namespace) -> int:
         if args.state is None:
             raise InputError(None, "--state", "the factored encoding evaluates one state: give --state")
         facts = factored_facts(system, loaded.state(args.state))
-        programs = "encodings/asp/factored.lp encodings/asp/eqm.lp"
+        programs = ["asp/factored.lp", "asp/eqm.lp"]
     else:
         if args.state:
             loaded.state(args.state)
@@ -175,10 +202,12 @@ def cmd_export_facts(args: argparse.Namespace) -> int:
         else:
             current = [args.state] if args.state else list(system.states)
         facts = explicit_facts(system, current, d)  # scaled by the whole model's denominator, as the header says
-        programs = "encodings/asp/eqm.lp"
+        programs = ["asp/eqm.lp"]
     # user text in the comment lines is made one line, and the file name shell-quoted: never a clause
-    header = (one_line(f"% proactive-logic facts for {programs}, from {loaded.source}") + "\n"
-              + one_line(f"% run: python -m clingo {programs} {shlex.quote(args.output)} -c horizon={lookahead} -c den={d}")
+    installed = " ".join(shlex.quote(str(encoding(p))) for p in programs)  # where this installation has them
+    header = (one_line(f"% proactive-logic facts for {' '.join('encodings/' + p for p in programs)}, "
+                       f"from {loaded.source}") + "\n"
+              + one_line(f"% run: python -m clingo {installed} {shlex.quote(args.output)} -c horizon={lookahead} -c den={d}")
               + "\n")
     write_output(args.output, header + facts)
     return ExitCode.OK
@@ -195,7 +224,7 @@ def cmd_prove(args: argparse.Namespace) -> int:
         rows = recheck(Path(args.recheck), args.solver_timeout)
         ok = all(r["reproduced"] for r in rows)
         return answer(args, {"recheck": args.recheck, "queries": rows, "all_reproduced": ok},
-                      lambda: [recheck_table(rows), f"{len(rows)} queries, {'all reproduced' if ok else 'NOT ALL REPRODUCED'}"],
+                      lambda: [recheck_table(rows), f"{count(len(rows), 'query', 'queries')}, {'all reproduced' if ok else 'NOT ALL REPRODUCED'}"],
                       ok)
     unbounded = UNBOUNDED if args.scope in ("unbounded", "all") else []
     bounded = CATALOGUE if args.scope in ("bounded", "all") else []
@@ -207,28 +236,38 @@ def cmd_prove(args: argparse.Namespace) -> int:
                                                 "(see proactive prove --list)")
     if args.list:
         for t in unbounded:
-            print(f"{t.name}: {t.statement} [unbounded; {t.conventions.name}; expected {t.expected}]")
+            print(fill(f"{t.name}: {t.statement} [unbounded; {t.conventions.name}; expected {t.expected}]"))
         for t in bounded:
-            print(f"{t.name}: {t.statement} [bounded; {t.conventions.name}; expected {t.expected}]")
+            print(fill(f"{t.name}: {t.statement} [bounded; {t.conventions.name}; expected {t.expected}]"))
         return ExitCode.OK
-    output_directory(args.output_dir, create=False)
+    if args.output_dir is not None:
+        output_directory(args.output_dir, create=False)
+        out = Path(args.output_dir)
+    else:  # never the working directory unasked: a directory of its own, named in the answer (removed if unused)
+        out = Path(tempfile.mkdtemp(prefix="proactive-prove-"))
     records: list = []
     with Progress(len(unbounded) + len(bounded), "prove") as progress:
         for u in unbounded:
             progress.working_on(f"{u.name} (unbounded)")
-            records.append(run_unbounded(u, Path(args.output_dir), args.solver_timeout))
+            records.append(run_unbounded(u, out, args.solver_timeout))
             progress.advance()
         for t in bounded:
             progress.working_on(t.name)
-            records.append(run_theorem(t, args.bound, args.lookahead, Path(args.output_dir), args.solver_timeout))
+            records.append(run_theorem(t, args.bound, args.lookahead, out, args.solver_timeout))
             progress.advance()
     if unbounded:
-        store(Path(args.output_dir), [r for r in records if isinstance(r, UnboundedRecord)])
+        store(out, [r for r in records if isinstance(r, UnboundedRecord)])
+    if args.output_dir is None and not any(out.iterdir()):
+        out.rmdir()
+    written = str(out) if out.exists() else None
     ok = all(r.as_expected for r in records)
     return answer(args, {"scopes": [s for s, ran in (("unbounded", unbounded), ("bounded", bounded)) if ran],
+                         "output_dir": written,
                          "bound": args.bound, "lookahead": args.lookahead, "horizon": args.lookahead,
                          "theorems": [r.to_json() for r in records], "all_as_expected": ok},
-                  lambda: [proof_table(records), f"{len(records)} theorems, {'all as expected' if ok else 'NOT ALL AS EXPECTED'}"],
+                  lambda: [proof_table(records, written), *([fill(f"queries and answers of the unbounded proofs: "
+                                                                   f"{out / 'unbounded'}")] if unbounded else []),
+                           f"{count(len(records), 'theorem')}, {'all as expected' if ok else 'NOT ALL AS EXPECTED'}"],
                   ok)
 
 
@@ -237,4 +276,21 @@ def cmd_export(args: argparse.Namespace) -> int:
     system = loaded.system
     assert isinstance(system, ScenarioSystem)
     write_output(args.output, dumps_explicit_system(system.named_slice(None, lookahead_of(loaded, args))))
+    return ExitCode.OK
+
+
+def cmd_scenarios(args: argparse.Namespace) -> int:
+    examples = builtin_examples()
+    rows = []
+    for name, directory in examples.items():
+        kind = "scenario" if (directory / "scenario.toml").is_file() else "PDDL (recognize)"
+        readme = directory / "README.md"
+        title = readme.read_text(encoding="utf-8").split("\n", 1)[0].lstrip("# ").strip() if readme.is_file() else ""
+        rows.append({"name": name, "kind": kind, "title": title, "directory": str(directory)})
+    if args.json:
+        print_json({"examples": rows})
+        return ExitCode.OK
+    print(render(["name", "kind", "what"], [[r["name"], r["kind"], r["title"]] for r in rows]))
+    print(fill(f"in {Path(rows[0]['directory']).parent}; e.g. proactive opps hiking --state s2.0, "
+               f"proactive recognize --domain breakfast/domain.pddl ..." if rows else "none installed"))
     return ExitCode.OK

@@ -11,6 +11,7 @@ from typing import Callable
 from ..engines.protocol import make_engine
 from ..errors import ExitCode, InputError, one_line
 from ..io.files import write_atomically
+from ..report.table import fill
 from ..model.conventions import NAMED as CONVENTIONS
 from ..model.conventions import Conventions
 from ..pipeline.decision import Pipeline
@@ -67,5 +68,5 @@ def answer(args: argparse.Namespace, document: dict, text: Callable[[], list[str
         print_json(document)
     else:
         for line in text():
-            print(line)
+            print(fill(line))
     return ExitCode.OK if ok else ExitCode.NEGATIVE

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import argparse
 import math
+import shutil
+import textwrap
 from fractions import Fraction
 
 from ..errors import EXIT_MEANINGS, ExitCode
@@ -22,29 +24,30 @@ from ..vocabulary import CLI_ENGINES, AspEncoding
 EXIT_CODES_HELP = "exit codes:\n" + "".join(f"  {int(code):<3} {meaning}\n" for code, meaning in EXIT_MEANINGS.items())
 
 EXAMPLES = {
-    "opps": ["proactive opps examples/hiking --state s2.0", "proactive opps examples/hiking --all-states -K 1 --json"],
-    "run": ["proactive run", "proactive run examples/hiking --mode eqm --json", "proactive run examples/hiking --mode hirr"],
+    "opps": ["proactive opps hiking --state s2.0", "proactive opps hiking --all-states -K 1 --json"],
+    "run": ["proactive run", "proactive run hiking --mode eqm --json", "proactive run hiking --mode hirr"],
     "recognize": [
-        "proactive recognize --domain examples/breakfast/domain.pddl --problem examples/breakfast/problem.pddl "
-        "--goals examples/breakfast/goals.txt --observations examples/breakfast/observations.txt --json"
+        "proactive recognize --domain breakfast/domain.pddl --problem breakfast/problem.pddl "
+        "--goals breakfast/goals.txt --observations breakfast/observations.txt --json"
     ],
     "reproduce": ["proactive reproduce"],
-    "crosscheck": ["proactive crosscheck examples/hiking", "proactive crosscheck examples/hiking --engines reference,smt --json"],
-    "export-facts": ["proactive export-facts examples/hiking -o hiking-facts.lp",
-                     "proactive export-facts examples/hiking --encoding factored --state s2.0 -o s20.lp"],
-    "export": ["proactive export examples/hiking -o hiking.json"],
+    "crosscheck": ["proactive crosscheck hiking", "proactive crosscheck hiking --engines reference,smt --json"],
+    "export-facts": ["proactive export-facts hiking -o hiking-facts.lp",
+                     "proactive export-facts hiking --encoding factored --state s2.0 -o s20.lp"],
+    "export": ["proactive export hiking -o hiking.json"],
     "graph": [
         "proactive graph -o hiking.svg",
-        "proactive graph examples/hiking --run table4 -o table4.png",
-        "proactive graph examples/hiking --format dot -o hiking.dot",
+        "proactive graph hiking --run table4 -o table4.png",
+        "proactive graph hiking --format dot -o hiking.dot",
     ],
     "check": [
         "proactive check --policy eqm --property '!(!did(warn) U (outside(user) & current_weather(hail)))'",
-        "proactive check examples/hiking --policy none --property 'G !(outside(user) & current_weather(hail))' "
+        "proactive check hiking --policy none --property 'G !(outside(user) & current_weather(hail))' "
         "--trace-out hail.json   # exit 1",
-        "proactive check examples/hiking --policy eqm -K 1 -H 3 --property 'G des >= 0.5' --json",
-        "proactive check examples/hiking --all --checker explicit",
+        "proactive check hiking --policy eqm -K 1 -H 3 --property 'G des >= 0.5' --json",
+        "proactive check hiking --all --checker explicit",
     ],
+    "scenarios": ["proactive scenarios", "proactive scenarios --json"],
     "prove": ["proactive prove --theorem k-zero-is-opp0", "proactive prove --theorem desirable-state-in-equilibrium --json"],
 }
 """The examples shown by each subcommand's --help (a test runs every one; ``# exit N``
@@ -114,9 +117,10 @@ MAX_SECONDS = 10**7
 
 def subcommand(sub, name: str, help: str, description: str) -> argparse.ArgumentParser:
     epilog = "examples:\n" + "".join(f"  {line}\n" for line in EXAMPLES[name]) + "\n" + EXIT_CODES_HELP
-    return sub.add_parser(
-        name, help=help, description=description, epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
+    # the description filled to the terminal as argparse fills the options; the epilog's lines kept as written
+    width = max(40, min(shutil.get_terminal_size((80, 24)).columns, 100) - 2)
+    return sub.add_parser(name, help=help, description=textwrap.fill(description, width), epilog=epilog,
+                          formatter_class=argparse.RawDescriptionHelpFormatter)
 
 
 def lookahead_option(p: argparse.ArgumentParser, default: int | None = None, help: str | None = None,
@@ -137,12 +141,14 @@ def planner_options(p: argparse.ArgumentParser) -> None:
 
 
 def scenario_argument(p: argparse.ArgumentParser) -> None:
-    p.add_argument("scenario", metavar="SCENARIO", nargs="?", help="scenario directory (default: built-in hiking)")
+    p.add_argument("scenario", metavar="SCENARIO", nargs="?",
+                   help="scenario directory or built-in scenario name (default: hiking; see proactive scenarios)")
 
 
 def system_argument(p: argparse.ArgumentParser) -> None:
     p.add_argument("system", metavar="SCENARIO", nargs="?",
-                   help="scenario directory or explicit-system JSON (default: built-in hiking)")
+                   help="scenario directory, explicit-system JSON or built-in scenario name (default: hiking; "
+                        "see proactive scenarios)")
 
 
 def start_option(p: argparse.ArgumentParser) -> None:

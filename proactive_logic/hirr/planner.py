@@ -107,6 +107,7 @@ class PlanResult:
 
 @dataclass
 class PlannerStats:
+    queries: int = 0        # plans asked for that were not in the cache
     calls: int = 0          # planner processes started
     searches: int = 0       # in-process searches
     fallbacks: int = 0      # in-process searches handed to Fast Downward
@@ -143,6 +144,7 @@ class Planner:
         found = self._cache.get(key)
         if found is None:
             start = time.perf_counter()
+            self.stats.queries += 1
             try:
                 if goal.satisfied(pddl_state):
                     found = PlanResult(goal.name, PlanStatus.FULFILLED, (), 0)
@@ -162,6 +164,7 @@ class Planner:
         found = self._cache.get(key)
         if found is None:
             start = time.perf_counter()
+            self.stats.queries += 1
             try:
                 task = self._grounded(pddl_state, _targets(goal, observations))
                 if task is None:

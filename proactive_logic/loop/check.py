@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 from ..errors import InputError
 from ..progress import Progress
-from ..vocabulary import Checker, words
+from ..vocabulary import Checker, count, words
 from ..ltlf.syntax import Atom, Did, Formula, Intends, position
 from ..model.atoms import family
 from ..model.system import ExplicitSystem, StateKey
@@ -39,7 +39,10 @@ class Verdict:
     states: int                # distinct states on the traces (decision states and the robot's outcomes)
     traces: int                # maximal traces
     counterexample: Counterexample | None
-    seconds: float
+    seconds: float             # all of it: exploring, searching, replaying
+    explore_seconds: float = 0.0   # exploring the loop (the policy deciding at every state, HIRR planning)
+    search_seconds: float = 0.0    # the checker's search for a violating trace
+    plans: int | None = None       # HIRR's plans computed while exploring (None: the policy plans nothing)
 
     @property
     def word(self) -> str:
@@ -61,19 +64,29 @@ def check(loop: ClosedLoop, start: StateKey, formula: Formula, length: int | Non
     began = time.perf_counter()
     progress = progress if progress is not None else Progress.silent()
     progress.working_on("exploring the loop (the policy decides at every state)")
-    loop.on_decide = lambda n: progress.working_on(f"exploring the loop: {n} states decided")
+    planner = loop.pipeline.planner if loop.pipeline is not None and loop.policy.uses_hirr else None
+    planned = planner.stats.queries if planner is not None else 0
+
+    def exploring(n: int) -> None:
+        plans = "" if planner is None else f", {count(planner.stats.queries - planned, 'plan')} computed"
+        progress.working_on(f"exploring the loop: {count(n, 'state')} decided{plans}")
+
+    loop.on_decide = exploring
     try:
         graph = explore(loop, start, length)
     finally:
         loop.on_decide = None
+    explored = time.perf_counter()
     progress.total = len(graph.positions)
     progress.working_on(f"searching ({checker})")
     trace = find_violation(graph, formula, checker, timeout, progress)
+    searched = time.perf_counter()
     progress.working_on("replaying the counterexample")
     counterexample = None if trace is None else replay(loop, start, graph.length, trace, formula, checker)
     return Verdict(formula, loop.policy.name, loop.policy.lookahead, graph.length, graph.bounded, checker,
                    trace is None, len(graph.decision_states), graph.states_covered(), graph.traces(), counterexample,
-                   time.perf_counter() - began)
+                   time.perf_counter() - began, explored - began, searched - explored,
+                   None if planner is None else planner.stats.queries - planned)
 
 
 # -- the vocabulary of a formula ------------------------------------------------------------

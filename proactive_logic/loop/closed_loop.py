@@ -54,7 +54,7 @@ from ..pipeline.activity import activity, decision_activity
 from ..pipeline.decision import Pipeline
 
 POLICIES = tuple(PolicyName)
-REPORT_EVERY = 50
+REPORT_EVERY = 1
 
 
 @dataclass(frozen=True)

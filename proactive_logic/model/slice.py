@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from typing import Iterable
 
+from .naming import name_unnamed
 from .system import DynamicSystem, ExplicitState, ExplicitSystem
 
 
@@ -22,8 +23,8 @@ def explicit_slice(
     states less than ``lookahead`` steps out, action edges from ``F^k(r)``.  EqM
     at a root with a look-ahead up to ``lookahead`` gives the same values on the
     slice as on ``system``; other states may be cut short.  States are named
-    by ``names`` (atoms -> name) where given, else ``q1, q2, ...`` in the
-    order of their sorted atoms.
+    by ``names`` (atoms -> name) where given, else ``u1, u2, ...`` in the
+    order of their sorted atoms (:mod:`~proactive_logic.model.naming`).
     """
     names = dict(names or {})
     roots = list(dict.fromkeys(roots))
@@ -53,14 +54,7 @@ def explicit_slice(
     walk(roots, with_actions=True)
     walk({x for a in system.actions for r in roots for x in (system.results(a, r) or ())}, with_actions=False)
 
-    taken = set(names.values())
-    counter = 0
-    unnamed = sorted((s for s in states if s not in names), key=lambda s: sorted(system.atoms(s)))
-    for s in unnamed:
-        counter += 1
-        while f"q{counter}" in taken:
-            counter += 1
-        names[s] = f"q{counter}"
+    names = name_unnamed(states, system.atoms, names)
     ordered = sorted(states, key=lambda s: (s not in roots, names[s]))
     return ExplicitSystem(
         states={names[s]: ExplicitState(names[s], frozenset(system.atoms(s)), system.des(s)) for s in ordered},

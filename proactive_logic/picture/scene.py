@@ -4,8 +4,13 @@ with an observed run or a closed-loop trace drawn over it (the paper's Figure 3)
 Nodes are states, labelled with their name, the atoms that distinguish them
 (those not common to every node, the clock left out) and Des; free-run
 transitions are edges; an overlay adds its states and its steps, each labelled
-with what the robot did.  Layers are the clock's time steps, or the
-breadth-first depth from the start without a clock.
+with what the robot did (a warning or message the human did not heed is
+marked so: the step then goes on as the free-run would).  The free-run is
+followed from the start and from every state of the overlay, so a state the
+robot's action leads to shows what follows it; a state with no edge out is a
+dead end of the free-run (nothing follows it, e.g. the clock's end).  Layers
+are the clock's time steps, or the breadth-first depth from the start without
+a clock.
 """
 
 from __future__ import annotations
@@ -19,6 +24,7 @@ from ..errors import InputError
 from ..io.explicit_json import refuse_duplicate_keys
 from ..io.files import read_text
 from ..model.atoms import family
+from ..model.naming import name_unnamed
 from ..model.system import DynamicSystem, ExplicitSystem, StateKey
 
 MAX_STATES = 400
@@ -49,6 +55,7 @@ class Edge:
     target: StateKey
     kind: str                # "free" (free-run), "overlay" (a step of the run or trace), "robot" (the robot's action)
     label: str = ""
+    heeded: bool | None = None  # False on a step whose robot action (a warning, a message) the human did not heed
 
 
 @dataclass(frozen=True)
@@ -63,16 +70,27 @@ class Scene:
     def nodes(self) -> list[Node]:
         return [n for layer in self.layers for n in layer]
 
+    @property
+    def dead_ends(self) -> list[Node]:
+        """The states with no edge out: the free-run ends there (every drawn state's
+        successors are drawn)."""
+        sources = {e.source for e in self.edges}
+        return [n for n in self.nodes if n.key not in sources]
+
 
 @dataclass(frozen=True)
 class OverlayStep:
     """One step drawn over the free-run: from ``state`` (via ``outcome`` when the
-    robot changed the state) to ``next`` (``None`` at the end), labelled ``label``."""
+    robot changed the state) to ``next`` (``None`` at the end), labelled ``label``;
+    ``heeded`` is False when the robot's action, done now, had no effect (the human
+    did not heed a warning or a message), True when it had, None when there is
+    nothing to heed."""
 
     state: StateKey
     outcome: StateKey
     next: StateKey | None
     label: str
+    heeded: bool | None = None
 
 
 def build_scene(system: DynamicSystem, start: StateKey, title: str, overlay: list[OverlayStep] = (),
@@ -80,20 +98,29 @@ def build_scene(system: DynamicSystem, start: StateKey, title: str, overlay: lis
     names = dict(names or {})
     clock = getattr(getattr(system, "scenario", None), "clock", None)
     depth: dict = {start: 0}
-    frontier = [start]
     edges: list[Edge] = []
-    while frontier:
-        nxt = []
-        for s in frontier:
-            for t in sorted(system.successors(s), key=lambda x: sorted(system.atoms(x))):
-                edges.append(Edge(s, t, "free"))
-                if t not in depth:
-                    depth[t] = depth[s] + 1
-                    nxt.append(t)
-                    if len(depth) > MAX_STATES:
-                        raise InputError(None, "graph", f"the free-run from {system.label(start)} reaches more than "
-                                                        f"{MAX_STATES} states; too many to draw")
-        frontier = nxt
+    expanded: set = set()
+
+    def explore(frontier: list) -> None:
+        """The free-run from ``frontier``, breadth first: its edges, and a depth for each new state."""
+        while frontier:
+            nxt = []
+            for s in frontier:
+                if s in expanded:
+                    continue
+                expanded.add(s)
+                for t in sorted(system.successors(s), key=lambda x: sorted(system.atoms(x))):
+                    edges.append(Edge(s, t, "free"))
+                    if t not in depth:
+                        depth[t] = depth[s] + 1
+                        if len(depth) > MAX_STATES:
+                            raise InputError(None, "graph", f"the free-run from {system.label(start)} reaches more "
+                                                            f"than {MAX_STATES} states; too many to draw")
+                    if t not in expanded:
+                        nxt.append(t)
+            frontier = nxt
+
+    explore([start])
     overlaid = set()
     for i, step in enumerate(overlay):
         overlaid.update(x for x in (step.state, step.outcome, step.next) if x is not None)
@@ -104,7 +131,9 @@ def build_scene(system: DynamicSystem, start: StateKey, title: str, overlay: lis
             edges.append(Edge(step.state, step.outcome, "robot", step.label))
         if step.next is not None:
             depth.setdefault(step.next, base + 1)
-            edges.append(Edge(step.outcome, step.next, "overlay", "" if step.outcome != step.state else step.label))
+            edges.append(Edge(step.outcome, step.next, "overlay", "" if step.outcome != step.state else step.label,
+                              step.heeded if step.outcome == step.state else None))
+    explore([x for step in overlay for x in (step.state, step.outcome, step.next) if x is not None])
 
     def layer_of(s) -> int:
         return clock.time_of(system.atoms(s)) if clock is not None else depth[s]
@@ -112,16 +141,14 @@ def build_scene(system: DynamicSystem, start: StateKey, title: str, overlay: lis
     states = list(depth)
     hidden = (lambda a: family(a) == clock.atom) if clock is not None else (lambda a: False)
     common = frozenset.intersection(*(frozenset(system.atoms(s)) for s in states))
-    counter = 0
-    for s in sorted(states, key=lambda x: sorted(system.atoms(x))):
+    for s in states:
         if s not in names:
             own = getattr(system, "name_of", lambda _: None)(s)
             if own is None and not hasattr(system, "name_of"):
                 own = system.label(s)
-            if own is None:
-                counter += 1
-                own = f"u{counter}"
-            names[s] = own
+            if own is not None:
+                names[s] = own
+    names = name_unnamed(states, system.atoms, names)  # the rest: u1, u2, ... as tables and exports call them
     by_layer: dict[int, list] = {}
     for s in states:
         by_layer.setdefault(layer_of(s), []).append(s)
@@ -130,12 +157,25 @@ def build_scene(system: DynamicSystem, start: StateKey, title: str, overlay: lis
     preds: dict = {}
     for e in edges:
         preds.setdefault(e.target, []).append(e.source)
-    for layer in sorted(by_layer):
-        def key(s):
-            placed = [order[p] for p in preds.get(s, []) if p in order]
-            return (sum(placed) / len(placed) if placed else -1, names[s])
 
-        members = sorted(by_layer[layer], key=key)
+    def weight(s) -> float:
+        placed = [order[p] for p in preds.get(s, []) if p in order]
+        return sum(placed) / len(placed) if placed else -1
+
+    for layer in sorted(by_layer):
+        # by the mean place of the predecessors in the layers before; a state reached only within its
+        # layer (by the robot's action) goes right after the state it is reached from
+        here = set(by_layer[layer])
+        within = {s: [p for p in preds.get(s, []) if p in here and p != s]
+                  for s in by_layer[layer] if not any(p in order for p in preds.get(s, []))}
+        members = sorted((s for s in by_layer[layer] if not within.get(s)), key=lambda s: (weight(s), names[s]))
+        waiting = sorted((s for s in by_layer[layer] if within.get(s)), key=lambda s: names[s])
+        while waiting:
+            ready = [s for s in waiting if any(p in members for p in within[s])]
+            for s in ready or waiting[:1]:
+                after = [members.index(p) for p in within[s] if p in members]
+                members.insert(min(after) + 1 if after else len(members), s)
+                waiting.remove(s)
         for i, s in enumerate(members):
             order[s] = i
         layers.append(tuple(
@@ -158,19 +198,39 @@ def run_overlay(loaded, pipeline, run, lookahead: int) -> list[OverlayStep]:
     states = [loaded.state(n) for n in run.states]
     steps = []
     for i, s in enumerate(states):
-        label, outcome = "", s
+        label, outcome, heeded = "", s, None
         last = i + 1 == len(states)
         if run.mode is not None:
             decision = pipeline.decide(s, run.mode, lookahead)
             chosen = decision.chosen
             if chosen is not None:
                 label = decision_activity(system, decision, chosen)
-                if last and chosen.acts_in == 0:
+                if chosen.acts_in == 0:
                     results = ({decision.proposal.result} if chosen.source == "hirr" and decision.proposal
                                else system.results(chosen.action, s) or ())
-                    outcome = min(results, key=lambda x: sorted(system.atoms(x)), default=s)
-        steps.append(OverlayStep(s, outcome, None if last else states[i + 1], label))
+                    if last:
+                        outcome = min(results, key=lambda x: sorted(system.atoms(x)), default=s)
+                    elif results - {s}:
+                        # the run goes on from the action's result (heeded) or, for a warning or a message
+                        # the human may ignore, unchanged from s (not heeded)
+                        nxt = states[i + 1]
+                        if any(nxt in system.successors(r) for r in results):
+                            heeded = True
+                        elif _ignorable(loaded, decision, chosen) and nxt in system.successors(s):
+                            heeded = False
+                            label += " (not heeded)"
+        steps.append(OverlayStep(s, outcome, None if last else states[i + 1], label, heeded))
     return steps
+
+
+def _ignorable(loaded, decision, chosen) -> bool:
+    """Whether the chosen action is one the human may ignore (``[loop] ignorable``), as the closed loop has it."""
+    from ..model.atoms import names_action
+
+    listed = loaded.scenario.ignorable if loaded.scenario is not None else ()
+    if chosen.source == "hirr" and decision.proposal is not None:
+        return bool(decision.proposal.communication) and "tell" in listed
+    return any(names_action(name, chosen.action) for name in listed)
 
 
 def trace_overlay(path: Path | str, system: DynamicSystem) -> tuple[list[OverlayStep], str]:
@@ -204,7 +264,7 @@ def trace_overlay(path: Path | str, system: DynamicSystem) -> tuple[list[Overlay
             raise InputError(file, f"{place}.{key}", "expected a list of atoms (strings)")
         return _match_state(system, frozenset(atoms), file, f"{place}.{key}")
 
-    states, outcomes, labels = [], [], []
+    states, outcomes, labels, heeded = [], [], [], []
     for i, step in enumerate(steps):
         place = f"steps[{i}]"
         if not isinstance(step, dict):
@@ -213,12 +273,13 @@ def trace_overlay(path: Path | str, system: DynamicSystem) -> tuple[list[Overlay
         outcomes.append(state_of(step, "outcome_atoms", place))
         enacted = step.get("enacted")
         label = enacted if isinstance(enacted, str) else ""
-        if label and step.get("heeded") is False:
+        heeded.append(step.get("heeded") if label and isinstance(step.get("heeded"), bool) else None)
+        if heeded[-1] is False:
             label += " (not heeded)"
         labels.append(label)
     _check_links(system, steps, states, outcomes, file)
     _check_choices(system, data, steps, states, file)
-    overlay = [OverlayStep(s, r, states[i + 1] if i + 1 < len(states) else None, labels[i])
+    overlay = [OverlayStep(s, r, states[i + 1] if i + 1 < len(states) else None, labels[i], heeded[i])
                for i, (s, r) in enumerate(zip(states, outcomes))]
     title = (f"counterexample trace, policy {data.get('policy', '?')}, K = {data.get('lookahead', '?')}: "
              f"{data.get('formula', '')}")

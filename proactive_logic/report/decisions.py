@@ -10,7 +10,31 @@ from ..scenario.loading import Loaded
 from ..model.system import DynamicSystem
 from ..pipeline.activity import activity, decision_activity, grouped_lines
 from ..verify.reproduce import Cell
-from .table import render
+from ..vocabulary import NO_INTENTION
+from .table import render, with_legend
+
+OPP_LEGEND = ("Opp_{3,4}(a, s, k) = d: opportunity types 3 and 4 of the robot's action a at this state s, "
+              "with k steps of look-ahead, have degree d")
+ANY_LEGEND = "gather(any): every instance of the scheme alike"
+INTENTION_LEGEND = f"{NO_INTENTION}: no unique intention"
+DEAD_END = "dead end: the free-run ends here"
+DEAD_END_LEGEND = "a dead end has no future, so nothing can be inferred there"
+
+
+def _dead_end(system: DynamicSystem, state) -> bool:
+    return not system.successors(state)
+
+
+def _activity_or_rest(system: DynamicSystem, state, chosen: str | None) -> str:
+    if chosen is not None:
+        return chosen
+    return f"- ({DEAD_END})" if _dead_end(system, state) else "-"
+
+
+def _legend(system: DynamicSystem, states, opportunities: bool, intention: bool) -> tuple[str, ...]:
+    return (OPP_LEGEND if opportunities else "", ANY_LEGEND if opportunities else "",
+                  INTENTION_LEGEND if intention else "",
+            DEAD_END_LEGEND if any(_dead_end(system, s) for s in states) else "")
 
 
 def opportunity_json(o: Opportunity, with_source: bool = False) -> dict:
@@ -72,22 +96,22 @@ def decision_table(loaded: Loaded, decisions: list[tuple[str, Decision]]) -> str
             row.append(format_decimal(d.eq))
         if mode != "eqm":
             rec = d.recognition
-            row.append(rec.intention if rec and rec.intention else "?")
+            row.append(rec.intention if rec and rec.intention else NO_INTENTION)
             hirr = [o for o in d.opportunities if o.source == "hirr"]
             row.append("\n".join(f"Opp_0({o.action}, s, 0) = {format_decimal(o.degree)}" for o in hirr) or "-")
         if mode != "hirr":
             eqm = tuple(o for o in d.opportunities if o.source == "eqm")
             row.append("\n".join(grouped_lines(system, eqm)) or "-")
-        row.append(decision_activity(system, d, d.chosen) if d.chosen else "-")
+        row.append(_activity_or_rest(system, d.state, decision_activity(system, d, d.chosen) if d.chosen else None))
         rows.append(row)
-    return render(headers, rows)
+    return with_legend(render(headers, rows), *_legend(system, [d.state for _, d in decisions], True, mode != "eqm"))
 
 
 def evaluation_table(loaded: Loaded, evaluations: list[tuple[str, Evaluation]]) -> str:
     system = loaded.system
     rows = []
     for label, ev in evaluations:
-        chosen = activity(system, ev.chosen) if ev.chosen else "-"
+        chosen = _activity_or_rest(system, ev.state, activity(system, ev.chosen) if ev.chosen else None)
         rows.append(
             [
                 label,
@@ -97,9 +121,12 @@ def evaluation_table(loaded: Loaded, evaluations: list[tuple[str, Evaluation]]) 
                 chosen,
             ]
         )
-    return render(["state", "Des", "Eq", "opportunities inferred", "activity chosen"], rows)
+    return with_legend(render(["state", "Des", "Eq", "opportunities inferred", "activity chosen"], rows),
+                       *_legend(system, [ev.state for _, ev in evaluations], True, False))
 
 
 def reproduction_table(cells: list[Cell]) -> str:
-    rows = [[c.table, c.row, c.column, c.paper, c.computed, "match" if c.match else "MISMATCH"] for c in cells]
-    return render(["table", "row", "column", "paper", "computed", ""], rows)
+    rows = [[c.table, c.row, c.column, c.paper, c.computed, "yes" if c.match else "NO"] for c in cells]
+    return with_legend(render(["table", "row", "column", "paper", "computed", "match"], rows),
+                       OPP_LEGEND, ANY_LEGEND, f"? in the paper's tables: no intention ({NO_INTENTION} here)",
+                       "[eqm: ...] or [hirr: ...]: which system proposed the opportunity chosen")

@@ -10,32 +10,39 @@ from ..model.opportunity import Opportunity
 from ..exact import format_decimal, format_degree
 from ..model.system import DynamicSystem
 from ..model.atoms import family
-from .table import render
+from ..model.naming import UNNAMED_LEGEND, name_unnamed
+from ..vocabulary import NO_INTENTION, count
+from .decisions import DEAD_END, DEAD_END_LEGEND, INTENTION_LEGEND
+from .table import fill, render, with_legend
 from ..loop.check import Verdict
 from ..loop.replay import Counterexample
 from ..loop.trace import TRACE_FORMAT
 
 
 
-def state_name(system: DynamicSystem, state) -> str:
-    """A named state's name; an unnamed scenario state is ``-`` (its atoms are in the JSON)."""
+def state_names(system: DynamicSystem, states) -> dict:
+    """The names of ``states``: a named state's name, else ``u1, u2, ...``
+    (:mod:`~proactive_logic.model.naming`; their atoms are in the JSON)."""
     name_of = getattr(system, "name_of", None)
     if name_of is None:
-        return system.label(state)
-    return name_of(state) or "-"
+        return {s: system.label(s) for s in states}
+    return name_unnamed(states, system.atoms, {s: name_of(s) for s in states if name_of(s) is not None})
 
 
 def scope(v: Verdict) -> str:
     until = f"H = {v.length}" if v.bounded else f"to the end of the free-run (H = {v.length})"
-    return (f"{v.traces} trace(s), {v.states} state(s) ({v.decision_states} where the policy decides), {until}; "
-            f"checked by {'clingo' if v.checker == 'asp' else 'the explicit checker'} in {v.seconds:.2f} s")
+    plans = "" if v.plans is None else f", {count(v.plans, 'plan')} computed"
+    checker = "clingo" if v.checker == "asp" else "the explicit checker"
+    return (f"{count(v.traces, 'trace')}, {count(v.states, 'state')} ({v.decision_states:,} where the policy decides), "
+            f"{until}; loop explored in {v.explore_seconds:.2f} s ({count(v.decision_states, 'state')} decided{plans}), "
+            f"checked by {checker} in {v.search_seconds:.2f} s")
 
 
 def verdict_line(v: Verdict, start: str) -> str:
     head = f"{v.word}: {v.formula}"
     where = f"policy {v.policy}, K = {v.lookahead}, from {start}"
-    tail = "" if v.holds else "; counterexample replayed by the reference simulator"
-    return f"{head}\n  {where}: {scope(v)}{tail}"
+    tail = "" if v.holds else "\n  the counterexample below has been replayed by the reference simulator"
+    return fill(f"{head}\n  {where}: {scope(v)}{tail}")
 
 
 def _choice(o: Opportunity | None) -> str:
@@ -59,24 +66,33 @@ def counterexample_table(system: DynamicSystem, cx: Counterexample) -> str:
     def diff(added, removed) -> list[str]:
         return [f"+{a}" for a in sorted(added) if not hidden(a)] + [f"-{a}" for a in sorted(removed) if not hidden(a)]
 
+    names = state_names(system, [step.state for step in cx.steps])
+    unnamed = any(getattr(system, "name_of", lambda s: s)(step.state) is None for step in cx.steps)
+    dead_ends = False
     for step in cx.steps:
         turn = step.turn
         robot = [turn.activity]
+        if not system.successors(step.state):
+            robot[0] += f" ({DEAD_END})"
+            dead_ends = True
         if turn.chosen is not None:
             robot.append(f"[{turn.chosen.action}: {_choice(turn.chosen)}]")
         if step.heeded is False:
             robot.append("not heeded")
         robot.extend(diff(step.robot_added, step.robot_removed))
         obs = step.observation
-        row = [str(step.position), state_name(system, step.state),
+        row = [str(step.position), names[step.state],
                "\n".join(diff(step.added, step.removed)) or ("(start)" if step.position == 0 else "-"),
                format_decimal(obs.des), format_decimal(obs.eq)]
         if cx.intentions:
-            row.append(obs.intends or "none")
+            row.append(obs.intends or NO_INTENTION)
         rows.append(row + ["\n".join(robot), "\n".join(reasons.get(step.position, []))])
     headers = ["step", "state", "free-run changed", "Des", "Eq"] + (["intention"] if cx.intentions else []) + \
               ["robot: choice, why, effect", "formula"]
-    return f"{render(headers, rows)}\nthe trace ends at step {len(cx.steps) - 1} ({cx.ends_by})"
+    table = with_legend(render(headers, rows), INTENTION_LEGEND if cx.intentions else "", UNNAMED_LEGEND if unnamed else "",
+                   "not heeded: the human ignored the robot's message" if any(s.heeded is False for s in cx.steps) else "",
+                   DEAD_END_LEGEND if dead_ends else "")
+    return f"{table}\nthe trace ends at step {len(cx.steps) - 1} ({cx.ends_by})"
 
 
 def opportunity_json(o: Opportunity | None) -> dict | None:
@@ -143,5 +159,8 @@ def verdict_json(system: DynamicSystem, v: Verdict, source: str, start: str) -> 
         "states": v.states,
         "decision_states": v.decision_states,
         "seconds": round(v.seconds, 3),
+        "explore_seconds": round(v.explore_seconds, 3),  # exploring the loop (deciding, planning)
+        "search_seconds": round(v.search_seconds, 3),    # the checker's search
+        "plans": v.plans,                                # HIRR's plans computed while exploring (null: none planned)
         "counterexample": None if v.holds else trace_json(system, v, source, start),
     }

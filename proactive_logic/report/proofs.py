@@ -3,16 +3,24 @@
 from __future__ import annotations
 
 from ..verify.prover import ProofRecord
-from .table import render
+from pathlib import Path
+
+from .table import render, verdict, with_legend
 
 
-def proof_table(records: list[ProofRecord]) -> str:
-    """One row per theorem and scope (an unbounded record has the same fields)."""
+def proof_table(records: list[ProofRecord], output_dir: str) -> str:
+    """One row per theorem and scope (an unbounded record has the same fields);
+    under it, where the countermodels and unknown queries went."""
     rows = []
     for r in records:
-        outcome = r.outcome + ("" if r.as_expected else f" (EXPECTED {r.theorem.expected.upper()})")
-        rows.append([r.theorem.name, r.scope, r.z3, r.cvc5, f"{r.seconds:.1f} s", outcome + (f"\n{r.file}" if r.file else "")])
-    return render(["theorem", "scope", "z3", "cvc5", "time", "outcome"], rows)
+        rows.append([r.theorem.name, r.scope, r.z3, r.cvc5, f"{r.seconds:.1f} s", r.theorem.expected, r.outcome,
+                     verdict(r.as_expected)])
+    files = sorted({Path(r.file).name for r in records if r.file})
+    return with_legend(render(["theorem", "scope", "z3", "cvc5", "time", "expected", "outcome", "verdict"], rows,
+                              keep=(7,)),
+                       "z3, cvc5: each solver's answer (unsat: no counterexample, so proved; confirmed: it agrees "
+                       "with the countermodel's degrees)",
+                       f"written to {output_dir}: {', '.join(files)}" if files else "")
 
 
 def recheck_table(rows: list[dict]) -> str:

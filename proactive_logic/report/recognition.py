@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from ..vocabulary import NO_INTENTION
+from .table import count
+
 
 def recognition_lines(result: dict) -> list[str]:
     lines = []
@@ -16,9 +19,9 @@ def recognition_lines(result: dict) -> list[str]:
     else:
         for goal, length in result["plan_lengths"].items():
             cost = result["plan_costs"][goal]
-            shown = "unsolvable" if length is None else f"{length} action(s)" + ("" if cost == length else f", cost {cost}")
+            shown = "unsolvable" if length is None else count(length, "action") + ("" if cost == length else f", cost {cost}")
             lines.append(f"{goal}: {shown}")
-    lines.append(f"intention: {result['intention'] or 'none'}")
+    lines.append(f"intention: {result['intention'] or NO_INTENTION}")
     if result.get("plan") and result["intention"]:
         lines.append(f"plan: {' '.join(result['plan']) or '(empty)'}")
         lines.append(f"next action: {result['next_action']}")

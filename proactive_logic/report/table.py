@@ -1,25 +1,191 @@
-"""Aligned plain-text tables whose cells may span several lines."""
+"""Aligned plain-text tables whose cells may span several lines, fitted to the
+terminal; and paragraphs (verdicts, legends) filled to the same width.
+
+The width is :func:`terminal_width`: ``COLUMNS`` if set, else the terminal's,
+else 80 (a pipe or a file).  A table wider than that is narrowed by wrapping
+its widest columns at word boundaries (a word longer than its column is
+broken); a wrapped line continues indented by two spaces, so it is not read
+as the next line of the cell.  Columns are never narrower than
+:data:`NARROWEST` characters, so a table of very many columns may still be
+wider than a very narrow terminal.
+"""
 
 from __future__ import annotations
 
+import re
+import shutil
+import textwrap
 
-def render(headers: list[str], rows: list[list[str]]) -> str:
-    split_rows = [[cell.split("\n") for cell in row] for row in rows]
-    widths = [len(h) for h in headers]
-    for row in split_rows:
-        for i, lines in enumerate(row):
-            widths[i] = max(widths[i], *(len(line) for line in lines))
+from ..vocabulary import count  # noqa: F401  (the reports' one way to write a number and its noun)
+
+NARROWEST = 6
+"""No column is wrapped narrower than this."""
+
+CONTINUED = "  "
+"""The indent of a wrapped line's continuation."""
+
+
+def terminal_width() -> int:
+    """``COLUMNS``, else the terminal's width, else 80."""
+    return shutil.get_terminal_size((80, 24)).columns
+
+
+def render(headers: list[str], rows: list[list[str]], width: int | None = None, keep: tuple[int, ...] = ()) -> str:
+    """The table, at most ``width`` (default :func:`terminal_width`) characters
+    wide; the columns numbered in ``keep`` are never wrapped (a verdict)."""
+    limit = terminal_width() if width is None else width
+    columns = [[h] + [row[i] for row in rows] for i, h in enumerate(headers)]
+    widths = _fit(columns, limit - 3 * (len(headers) - 1), keep)
+    head = [_wrap(h, w) for h, w in zip(headers, widths)]
+    split_rows = [[_wrap(cell, w) for cell, w in zip(row, widths)] for row in rows]
     rule = "-+-".join("-" * w for w in widths)
-    out = [_line(headers, widths), rule]
+    out = _lines(head, widths) + [rule]
     ruled = any(len(lines) > 1 for row in split_rows for lines in row)  # rows of one line need no rules
     for n, row in enumerate(split_rows):
-        height = max(len(lines) for lines in row)
-        for j in range(height):
-            out.append(_line([lines[j] if j < len(lines) else "" for lines in row], widths))
+        out.extend(_lines(row, widths))
         if ruled and n != len(split_rows) - 1:
             out.append(rule)
     return "\n".join(out)
 
 
-def _line(cells: list[str], widths: list[int]) -> str:
-    return " | ".join(cell.ljust(w) for cell, w in zip(cells, widths)).rstrip()
+def fill(text: str, indent: str = "", width: int | None = None) -> str:
+    """``text`` (its lines kept) filled to the terminal width, continuation lines
+    indented by ``indent`` plus :data:`CONTINUED`'s two spaces."""
+    limit = terminal_width() if width is None else width
+    out = []
+    for line in text.split("\n"):
+        if len(line) <= limit:  # a line that fits (a table's) is left as it is
+            out.append(line)
+            continue
+        lead = line[: len(line) - len(line.lstrip(" "))]
+        out.extend(textwrap.wrap(line, max(limit, 20), initial_indent="", subsequent_indent=lead + indent + CONTINUED,
+                                 break_on_hyphens=False, drop_whitespace=True) or [""])
+    return "\n".join(out)
+
+
+def legend(*entries: str, width: int | None = None) -> str:
+    """The line under a table that says what its notation means (filled to the
+    width; empty when no entry is given)."""
+    shown = [e for e in entries if e]
+    return fill("; ".join(shown) + ".", width=width) if shown else ""
+
+
+def with_legend(table: str, *entries: str) -> str:
+    """``table`` and, under it, its :func:`legend` (if any)."""
+    notes = legend(*entries)
+    return f"{table}\n{notes}" if notes else table
+
+
+def _fit(columns: list[list[str]], available: int, keep: tuple[int, ...] = ()) -> list[int]:
+    """Column widths of total at most ``available`` (when the columns' natural
+    widths do not fit): from the longest word of each header (at least
+    :data:`NARROWEST`), each character goes to the column where it saves the
+    most lines of the table, a word broken costing :data:`BROKEN` lines; what
+    saves nothing goes to the widest columns."""
+    natural = [max(len(line) for cell in column for line in cell.split("\n")) for column in columns]
+    if sum(natural) <= available:
+        return natural
+    widths = [n if i in keep else min(n, max(NARROWEST, *(len(w) for w in column[0].split())))
+              for i, (n, column) in enumerate(zip(natural, columns))]
+    if sum(widths) > available:
+        widths = [n if i in keep else min(n, NARROWEST) for i, n in enumerate(natural)]
+    measured: list[dict[int, tuple[list[int], int]]] = [{} for _ in columns]
+
+    def measure(i: int, w: int) -> tuple[list[int], int]:
+        """The lines of each cell of column ``i`` at width ``w``, and its words broken."""
+        found = measured[i].get(w)
+        if found is None:
+            found = measured[i][w] = ([len(_wrap(cell, w)) for cell in columns[i]],
+                                      sum(len(c.rstrip()) > w for cell in columns[i] for c in _chunks(cell)))
+        return found
+
+    budget = available - sum(widths)
+    while budget > 0:
+        best = None  # (lines saved per character, column, characters)
+        for i in range(len(columns)):
+            room = min(natural[i] - widths[i], budget)
+            if room <= 0:
+                continue
+            rest = [measure(j, widths[j])[0] for j in range(len(columns)) if j != i]
+            tallest = [max((h[r] for h in rest), default=1) for r in range(len(columns[i]))]
+            lines, broken = measure(i, widths[i])
+            now = sum(map(max, tallest, lines)) + BROKEN * broken
+            for step in sorted({1, 2, 4, 8, 16, room} & set(range(1, room + 1))):
+                lines, broken = measure(i, widths[i] + step)
+                saved = now - sum(map(max, tallest, lines)) - BROKEN * broken
+                if saved > 0 and (best is None or saved / step > best[0]):
+                    best = (saved / step, i, step)
+        if best is None:
+            break
+        widths[best[1]] += best[2]
+        budget -= best[2]
+
+    while budget > 0 and any(w < n for w, n in zip(widths, natural)):  # saves no line: to the widest
+        i = max(range(len(columns)), key=lambda j: natural[j] - widths[j])
+        widths[i] += 1
+        budget -= 1
+
+    def cost(ws: list[int]) -> int:
+        columns_now = [measure(i, w) for i, w in enumerate(ws)]
+        return (sum(max(lines[r] for lines, _ in columns_now) for r in range(len(columns[0])))
+                + BROKEN * sum(broken for _, broken in columns_now))
+
+    improved = True
+    while improved:  # the greedy choice is myopic: move characters between columns while that saves lines
+        improved = False
+        now = cost(widths)
+        for i in range(len(columns)):
+            for j in range(len(columns)):
+                for step in range(1, 17):
+                    if i == j or i in keep or widths[i] - step < NARROWEST or widths[j] + step > natural[j]:
+                        continue
+                    trial = list(widths)
+                    trial[i] -= step
+                    trial[j] += step
+                    if cost(trial) < now:
+                        widths, now, improved = trial, cost(trial), True
+    return widths
+
+
+BROKEN = 3
+"""What a word broken in the middle costs when columns are fitted, in lines."""
+
+
+def _chunks(line: str) -> list[str]:
+    """Where a line may break: after a space; after an opening parenthesis or a
+    comma that no space follows (``Opp_0(gather(water_bottle),``); after a
+    hyphen between letters (``equilibrium-iff-no-opportunity``)."""
+    return [c for c in re.split(r"(?<=[ (])|(?<=,)(?! )|(?<=[a-z]-)(?=[a-z])", line) if c]
+
+
+def _wrap(cell: str, width: int) -> list[str]:
+    lines: list[str] = []
+    indent = CONTINUED if width > 2 * len(CONTINUED) + 2 else ""
+    for line in cell.split("\n"):
+        if len(line) <= width:
+            lines.append(line)
+            continue
+        current = ""
+        for chunk in _chunks(line):
+            if current and len(current) + len(chunk.rstrip()) > width:
+                lines.append(current.rstrip())
+                current = indent
+            current += chunk
+            while len(current.rstrip()) > width:  # a chunk longer than the column: broken
+                lines.append(current[:width])
+                current = indent + current[width:]
+        if current.strip():
+            lines.append(current.rstrip())
+    return lines
+
+
+def _lines(cells: list[list[str]], widths: list[int]) -> list[str]:
+    height = max(len(lines) for lines in cells)
+    return [" | ".join((lines[j] if j < len(lines) else "").ljust(w) for lines, w in zip(cells, widths)).rstrip()
+            for j in range(height)]
+
+
+
+def verdict(as_expected: bool) -> str:
+    """A row's verdict on its outcome beside its expectation (a column of its own, kept whole)."""
+    return "as expected" if as_expected else "NOT AS EXPECTED"

@@ -9,7 +9,7 @@ from pathlib import Path
 from ..errors import InputError, ModelError
 from ..io.explicit_json import read_explicit_system
 from ..model.system import DynamicSystem, ExplicitSystem, StateKey
-from ..io.resources import builtin_scenario
+from ..io.resources import builtin_scenario, missing, resolve
 from .reading import read_scenario
 from .spec import Scenario
 from .system import ScenarioSystem
@@ -37,7 +37,11 @@ class Loaded:
 
 
 def load(path: str | Path) -> Loaded:
-    path = Path(path)
+    """A scenario directory, its ``scenario.toml`` or an explicit-system JSON file,
+    or a built-in example by name (:func:`~proactive_logic.io.resources.resolve`)."""
+    path = resolve(path)
+    if not path.exists():
+        raise InputError(str(path), None, missing())
     if path.is_dir() or path.suffix == ".toml":
         scenario = read_scenario(path)
         return Loaded(scenario.file, ScenarioSystem(scenario), scenario.lookahead, scenario)

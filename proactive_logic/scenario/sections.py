@@ -55,6 +55,15 @@ class _Atoms:
         return eff
 
 
+REQUIRED = frozenset({"format", "domain", "problem", "lookahead", "agents", "desirability", "schemes"})
+"""The keys every scenario file has; ``goals``, ``states`` and ``runs`` matter
+only to the commands that use them (HIRR, a named state, an observed run)."""
+
+
+IMPLICIT_INITIAL = "init"
+"""The name of the initial state of a scenario file without ``[states]``."""
+
+
 def build(data: dict, file: Path) -> Scenario:
     r = Reader(str(file))
     lookahead_key = as_written(data, "lookahead") if isinstance(data, dict) else "lookahead"
@@ -63,13 +72,13 @@ def build(data: dict, file: Path) -> Scenario:
         "",
         {"format", "name", "domain", "problem", "lookahead", "agents", "clock", "free_run", "desirability",
          "schemes", "goals", "states", "runs", "hirr", "loop", "extends"},
-        {"format", "domain", "problem", "lookahead", "agents", "desirability", "schemes", "goals", "states", "runs"},
+        REQUIRED,
     )
     if top["format"] != FORMAT:
         raise r.fail("format", f"expected {FORMAT!r}, got {top['format']!r}")
     directory = file.parent
     # _load_toml has made both paths relative to the file that names them
-    pddl = PddlModel.load(Path(r.string(top["domain"], "domain")), Path(r.string(top["problem"], "problem")))
+    pddl = _pddl(r, top, file)
     lookahead = r.integer(top["lookahead"], lookahead_key, minimum=0, maximum=MAX_LOOKAHEAD)
     human, robot = _agents(r, top, pddl)
     clock = _clock(r, top, pddl)
@@ -102,6 +111,17 @@ def build(data: dict, file: Path) -> Scenario:
     )
 
 
+def _pddl(r: Reader, top: dict, file: Path) -> PddlModel:
+    """The domain and the problem; a file that is not there is named with the
+    key that names it and the directory its path is relative to."""
+    paths = {key: Path(r.string(top[key], key)) for key in ("domain", "problem")}
+    for key, path in paths.items():
+        if not path.exists():
+            raise r.fail(key, f"{path}: no such file (a path in a scenario file is relative to its directory, "
+                              f"{path.parent if path.parent != Path('') else '.'})")
+    return PddlModel.load(paths["domain"], paths["problem"])
+
+
 def _agents(r: Reader, top: dict, pddl: PddlModel) -> tuple[tuple[str, ...], tuple[str, ...]]:
     agents = r.table(top["agents"], "agents", {"human", "robot"}, {"human", "robot"})
     human = tuple(r.strings(agents["human"], "agents.human"))
@@ -128,10 +148,19 @@ def _clock(r: Reader, top: dict, pddl: PddlModel) -> Clock | None:
     return clock
 
 
+def _rule_place(section: str, i: int, raw) -> str:
+    """Where a rule is, in messages: by its name (``free_run.weather_turns``), else
+    by its index (``free_run[2]``, counting from 0 as every array here does)."""
+    name = raw.get("name") if isinstance(raw, dict) else None
+    if isinstance(name, str) and name and all(c.isalnum() or c in "_-" for c in name):
+        return f"{section}.{name}"
+    return f"{section}[{i}]"
+
+
 def _free_run(r: Reader, top: dict, clock: Clock | None, atoms: _Atoms) -> tuple[FreeRunRule, ...]:
     rules = []
     for i, raw in enumerate(r.tables(top.get("free_run", []), "free_run")):
-        place = f"free_run[{i}]"
+        place = _rule_place("free_run", i, raw)
         rule = r.table(raw, place, {"name", "at", "if", "then"}, {"then"})
         name = r.string(rule.get("name", f"rule{i}"), f"{place}.name")
         at = None
@@ -160,7 +189,7 @@ def _desirability(r: Reader, top: dict, atoms: _Atoms) -> Desirability:
     default = r.degree(des.get("default", "1"), "desirability.default")
     des_rules = []
     for i, raw in enumerate(r.tables(des.get("rule", []), "desirability.rule")):
-        place = f"desirability.rule[{i}]"
+        place = _rule_place("desirability.rule", i, raw)
         rule = r.table(raw, place, {"name", "if", "des"}, {"if", "des"})
         des_rules.append(
             DesRule(
@@ -207,7 +236,7 @@ def _schemes(r: Reader, top: dict, pddl: PddlModel, robot: tuple[str, ...], atom
 
 def _goals(r: Reader, top: dict, atoms: _Atoms) -> tuple[Goal, ...]:
     goals = []
-    for name, raw in r.table(top["goals"], "goals", None).items():
+    for name, raw in r.table(top.get("goals", {}), "goals", None).items():
         place = f"goals.{name}"
         literals = []
         for i, text in enumerate(r.strings(raw, place)):
@@ -225,7 +254,8 @@ def _goals(r: Reader, top: dict, atoms: _Atoms) -> tuple[Goal, ...]:
 def _states(r: Reader, top: dict, pddl: PddlModel, clock: Clock | None, atom_check: _Atoms) -> tuple[dict[str, Atoms], str | None]:
     states: dict[str, Atoms] = {}
     initial = None
-    raw_states = r.table(top["states"], "states", None)
+    # no [states]: the one named state is the problem's initial state (at the clock's start)
+    raw_states = r.table(top["states"], "states", None) if "states" in top else {IMPLICIT_INITIAL: {"init": True}}
     pending = dict(raw_states)
     while pending:
         progressed = False
@@ -281,6 +311,8 @@ def _states(r: Reader, top: dict, pddl: PddlModel, clock: Clock | None, atom_che
 
 def _runs(r: Reader, top: dict, states: dict[str, Atoms]) -> tuple[ObservedRun, ...]:
     runs = []
+    if "runs" not in top:
+        return ()
     raw_runs = top["runs"]
     if not isinstance(raw_runs, list) or not raw_runs:
         raise r.fail("runs", "expected at least one observed run ([[runs]])")

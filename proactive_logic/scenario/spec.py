@@ -156,6 +156,9 @@ class Scenario:
     ``tell`` for HIRR's messages (see :mod:`proactive_logic.loop.closed_loop`)."""
 
     def run(self, label: str | None, mode: str | None = None) -> ObservedRun:
+        if not self.runs:
+            raise InputError(self.file, "runs", "this scenario has no observed runs: add [[runs]] "
+                                                "(see docs/scenario-format.md)")
         if label is None:
             for run in self.runs:
                 if mode is not None and run.mode == mode:

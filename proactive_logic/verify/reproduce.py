@@ -11,6 +11,7 @@ instance of the scheme listed under ``[any]``.
 from __future__ import annotations
 
 import tomllib
+from typing import Callable
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -19,9 +20,12 @@ from ..exact import format_decimal
 from ..io.files import read_text
 from ..scenario.loading import Loaded
 from ..pipeline.decision import Decision, Pipeline
+from ..vocabulary import NO_INTENTION
 from ..pipeline.activity import decision_activity, grouped_lines
 
 PAPER_FILE = "paper_tables.toml"
+PAPER_NO_INTENTION = "?"
+"""The paper's "no intention"; this toolkit writes :data:`~proactive_logic.vocabulary.NO_INTENTION`."""
 TABLES = {"table2": "hirr", "table3": "eqm", "table4": "integrated"}
 
 
@@ -78,7 +82,10 @@ def _chosen_cell(table: str, row: dict, label: str, loaded: Loaded, d: Decision)
     return Cell(table, label, "chosen", paper["text"], computed, ok)
 
 
-def reproduce(loaded: Loaded, pipeline: Pipeline) -> list[Cell]:
+def reproduce(loaded: Loaded, pipeline: Pipeline, starting: Callable[[str], None] = lambda table: None,
+              finished: Callable[[], None] = lambda: None) -> list[Cell]:
+    """Every cell of the paper's tables; ``starting(table)`` and ``finished()``
+    are told as each table is begun and done (a progress bar)."""
     scenario = loaded.scenario
     assert scenario is not None
     path = scenario.directory / PAPER_FILE
@@ -91,7 +98,9 @@ def reproduce(loaded: Loaded, pipeline: Pipeline) -> list[Cell]:
     for table, mode in TABLES.items():
         spec = paper.get(table)
         if spec is None:
+            finished()
             continue
+        starting(table)
         lookahead = spec.get("lookahead", spec.get("horizon", scenario.lookahead))  # horizon: the old spelling
         for i, row in enumerate(spec.get("row", [])):
             label = row["state"]
@@ -102,8 +111,9 @@ def reproduce(loaded: Loaded, pipeline: Pipeline) -> list[Cell]:
             shown = label if at == label else f"{label} (at {at})"
             if "intention" in row:
                 rec = d.recognition
-                got = rec.intention if rec and rec.intention else "?"
-                cells.append(Cell(table, shown, "intention", row["intention"], got, got == row["intention"]))
+                got = rec.intention if rec and rec.intention else NO_INTENTION
+                wanted = NO_INTENTION if row["intention"] == PAPER_NO_INTENTION else row["intention"]
+                cells.append(Cell(table, shown, "intention", row["intention"], got, got == wanted))
             if "activity" in row:
                 act = row["activity"]
                 if act == "-":
@@ -128,6 +138,7 @@ def reproduce(loaded: Loaded, pipeline: Pipeline) -> list[Cell]:
                 cells.append(Cell(table, shown, "HIRR", paper_text, got_text, got == want))
             if "chosen" in row:
                 cells.append(_chosen_cell(table, row, shown, loaded, d))
+        finished()
     if not cells:
         raise InputError(str(path), None, "no table rows to compare")
     return cells
