@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import shlex
+import shutil
 import sys
 import tempfile
 from pathlib import Path
@@ -246,17 +247,22 @@ def cmd_prove(args: argparse.Namespace) -> int:
     else:  # never the working directory unasked: a directory of its own, named in the answer (removed if unused)
         out = Path(tempfile.mkdtemp(prefix="proactive-prove-"))
     records: list = []
-    with Progress(len(unbounded) + len(bounded), "prove") as progress:
-        for u in unbounded:
-            progress.working_on(f"{u.name} (unbounded)")
-            records.append(run_unbounded(u, out, args.solver_timeout))
-            progress.advance()
-        for t in bounded:
-            progress.working_on(t.name)
-            records.append(run_theorem(t, args.bound, args.lookahead, out, args.solver_timeout))
-            progress.advance()
-    if unbounded:
-        store(out, [r for r in records if isinstance(r, UnboundedRecord)])
+    try:
+        with Progress(len(unbounded) + len(bounded), "prove") as progress:
+            for u in unbounded:
+                progress.working_on(f"{u.name} (unbounded)")
+                records.append(run_unbounded(u, out, args.solver_timeout))
+                progress.advance()
+            for t in bounded:
+                progress.working_on(t.name)
+                records.append(run_theorem(t, args.bound, args.lookahead, out, args.solver_timeout))
+                progress.advance()
+        if unbounded:
+            store(out, [r for r in records if isinstance(r, UnboundedRecord)])
+    except BaseException:  # an error or a signal: the answer names no directory, so none is left behind
+        if args.output_dir is None:
+            shutil.rmtree(out, ignore_errors=True)
+        raise
     if args.output_dir is None and not any(out.iterdir()):
         out.rmdir()
     written = str(out) if out.exists() else None
