@@ -303,7 +303,7 @@ def test_issue_12_nested_types(tmp_path, capsys, method, planner):
 
 @pytest.mark.parametrize("method", ["cost-difference", "shortest-plan"])
 @pytest.mark.parametrize("bad, expected", [
-    ("(load-truck p1 t1)", "takes 3 argument(s), got 2"),
+    ("(load-truck p1 t1)", "takes 3 arguments, got 2"),
     ("load-truck(p9,t1,c1-l1)", "unknown object 'p9'"),
     ("(load-truck t1 p1 c1-l1)", "'t1' is not of type package"),
 ])

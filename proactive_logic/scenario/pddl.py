@@ -20,6 +20,7 @@ from typing import Callable, Iterator
 from ..errors import InputError, UnsupportedInput
 from ..io.files import note_input
 from ..model.atoms import ground_text, split_atom
+from ..vocabulary import count
 from .pddl_data import Expr, PddlData, action_costs, cached, expression_text as _text, from_problem, light_environment
 
 StateTest = Callable[[frozenset[str]], bool]
@@ -213,7 +214,7 @@ class PddlModel:
             return f"unknown predicate {predicate!r} (the domain has {', '.join(sorted(self.predicates))})"
         signature = self.predicates[predicate]
         if len(args) != len(signature):
-            return f"{predicate} takes {len(signature)} argument(s), got {len(args)}"
+            return f"{predicate} takes {count(len(signature), 'argument')}, got {len(args)}"
         for arg, type_name in zip(args, signature):
             if arg.startswith("?") and variables_ok:
                 continue
@@ -257,7 +258,7 @@ class PddlModel:
             raise ValueError(f"unknown action {action_name!r}")
         params = list(self.actions[action_name].parameters)
         if len(args) != len(params):
-            raise ValueError(f"{action_name} takes {len(params)} argument(s), got {len(args)}")
+            raise ValueError(f"{action_name} takes {count(len(params), 'argument')}, got {len(args)}")
         for arg, p in zip(args, params):
             type_name = p.type_name
             if arg not in self.objects:
