@@ -11,7 +11,6 @@ finished items; the note names the one in progress.
 from __future__ import annotations
 
 import os
-import shutil
 import sys
 import threading
 import time
@@ -31,7 +30,7 @@ class Progress:
         self.what = what
         self.stream = stream if stream is not None else sys.stderr
         self.enabled = enabled_here and bool(getattr(self.stream, "isatty", lambda: False)())
-        self.line = max(20, min(LINE, shutil.get_terminal_size((LINE + 1, 24)).columns - 1))
+        self.line = max(20, min(LINE, _columns(self.stream) - 1))
         self.delay = delay if delay is not None else _delay()
         self.tick = tick
         self.start = time.monotonic()
@@ -63,6 +62,11 @@ class Progress:
             yield item
             if progress is not None:
                 progress.advance()
+
+    def part(self, name: str) -> "Part":
+        """A bar for one item of this one's: its notes shown here after ``name``
+        (its own counts are not: this bar counts the items)."""
+        return Part(self, name)
 
     def working_on(self, note: str) -> None:
         """Name the item now in progress."""
@@ -112,3 +116,32 @@ def _delay() -> float:
         return max(0.0, float(os.environ.get("PROACTIVE_PROGRESS_DELAY", "2")))
     except ValueError:
         return 2.0
+
+
+class Part:
+    """What :meth:`Progress.part` gives: the interface of a bar, whose notes go
+    to the bar of the whole (``check --all``: each check's phase and counts)."""
+
+    def __init__(self, whole: Progress, name: str) -> None:
+        self.whole, self.name = whole, name
+        self.total = self.done = 0
+
+    def working_on(self, note: str) -> None:
+        self.whole.working_on(f"{self.name}: {note}")
+
+    def advance(self, step: int = 1, note: str | None = None) -> None:
+        self.done += step
+        if note is not None:
+            self.working_on(note)
+
+
+def _columns(stream: TextIO) -> int:
+    """The width of the terminal the bar is drawn on: ``COLUMNS``, else the
+    stream's own terminal (not standard output's: that may be a file)."""
+    given = os.environ.get("COLUMNS", "")
+    if given.isdigit() and int(given) > 0:
+        return int(given)
+    try:
+        return os.get_terminal_size(stream.fileno()).columns
+    except (AttributeError, OSError, ValueError):
+        return LINE + 1

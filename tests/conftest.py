@@ -40,3 +40,10 @@ SLOW_FIRST = ("test_proofs.py::test_each_theorem_at_the_full_bound", "test_concu
 def pytest_collection_modifyitems(items):
     """The long tests first, so that the two workers (pytest-xdist) end together."""
     items.sort(key=lambda item: not any(mark in item.nodeid for mark in SLOW_FIRST))
+
+
+@pytest.fixture(autouse=True)
+def _temporary_files_of_the_test(tmp_path_factory, monkeypatch):
+    """What a command makes in the temporary directory (``prove``'s directory of
+    its own, say) goes to a directory of the test's, removed with pytest's."""
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path_factory.mktemp("tmp")))

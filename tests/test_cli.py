@@ -92,7 +92,8 @@ def test_help_of_every_subcommand(capsys):
     for command in EXAMPLES:
         assert main([command, "--help"]) == 0
         out = capsys.readouterr().out
-        assert all(example in out for example in EXAMPLES[command])
+        joined = " ".join(out.replace(" \\\n", " ").split())  # a long example is continued with " \\"
+        assert all(" ".join(example.split()) in joined for example in EXAMPLES[command])
 
 
 @pytest.mark.parametrize("example", [e for examples in EXAMPLES.values() for e in examples])

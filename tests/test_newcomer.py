@@ -12,6 +12,7 @@ import select
 import shlex
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -89,8 +90,10 @@ def test_no_bar_without_a_terminal(tmp_path):
 ])
 @pytest.mark.parametrize("columns", [80, 100, 120])
 def test_no_line_is_wider_than_the_terminal(argv, code, columns, tmp_path):
+    temporary = tmp_path.parent / f"{tmp_path.name}-tmp"  # where prove's own directory goes
+    temporary.mkdir()
     proc = subprocess.run([sys.executable, "-m", "proactive_logic", *argv], cwd=tmp_path, capture_output=True,
-                          text=True, env={**os.environ, "COLUMNS": str(columns)})
+                          text=True, env={**os.environ, "COLUMNS": str(columns), "TMPDIR": str(temporary)})
     assert proc.returncode == code, proc.stderr
     wide = [line for line in (proc.stdout + proc.stderr).splitlines() if len(line) > columns]
     assert not wide, wide
@@ -101,10 +104,13 @@ def test_a_table_wraps_at_words_and_keeps_what_it_says():
     rows = [["s0", "warn the human of the weather now, effect seen in 2 steps", "Opp_0(gather(water_bottle), s, 0) = 0.5"]]
     text = render(["state", "activity chosen", "HIRR"], rows, width=40)
     assert all(len(line) <= 40 for line in text.splitlines())
-    cells = [[c.strip() for c in line.split("|")] for line in text.splitlines()[2:]]
+    lines = text.splitlines()
+    body = lines[next(i for i, line in enumerate(lines) if line.startswith("---")) + 1:]
+    cells = [[c.strip() for c in line.split("|")] for line in body]
     assert " ".join(row[1] for row in cells if row[1]) == rows[0][1]  # no word lost or broken
     assert "".join(row[2] for row in cells if row[2]).replace(" ", "") == rows[0][2].replace(" ", "")
-    assert render(["a"], [["x" * 30]], width=10).splitlines()[2].startswith("x" * 10)  # a word too long is broken
+    assert render(["a"], [["x" * 30]], width=10).splitlines()[2] == "x" * 10  # a word too long is broken
+    assert render(["a", "b"], [["1"]], width=100) == "a | b\n--+--\n1 |"      # a short row is padded
     assert render(["a", "b"], [["1", "2"]], width=100) == "a | b\n--+--\n1 | 2"      # a table that fits is as it was
 
 
@@ -130,8 +136,9 @@ def test_a_dead_end_says_it_has_no_future(capsys, monkeypatch):
     assert "dead end: the free-run ends here" in out and "a dead end has no future" in out
 
 
-def test_expected_and_verdict_columns(capsys, monkeypatch):
+def test_expected_and_verdict_columns(capsys, monkeypatch, tmp_path):
     monkeypatch.setenv("COLUMNS", "250")
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
     assert main(["check", "hiking", "--all", "--policy", "none"]) == 0
     out = capsys.readouterr().out
     header = next(line for line in out.splitlines() if line.startswith("property"))
@@ -145,11 +152,14 @@ def test_expected_and_verdict_columns(capsys, monkeypatch):
 
 
 def test_prove_writes_where_told_or_into_a_directory_it_names(tmp_path, monkeypatch, capsys):
+    temporary = tmp_path.parent / f"{tmp_path.name}-tmp"
+    temporary.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(temporary))  # the directories prove makes go here
     monkeypatch.chdir(tmp_path)
     assert main(["prove", "--theorem", "future-types-below-present", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     written = Path(doc["output_dir"])
-    assert written.is_dir() and not written.is_relative_to(tmp_path) and (written / "unbounded" / "manifest.json").is_file()
+    assert written.is_dir() and written.parent == temporary and (written / "unbounded" / "manifest.json").is_file()
     assert not any(tmp_path.iterdir())
     assert main(["prove", "--theorem", "k-zero-is-opp0", "--scope", "bounded", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["output_dir"] is None  # nothing written: no directory left
@@ -215,7 +225,7 @@ def test_a_scenario_runs_before_it_has_goals_states_or_runs(tmp_path, capsys, mo
     assert "no observed runs: add [[runs]]" in capsys.readouterr().err
     (tmp_path / "scenario.toml").write_text(kept.replace('problem = "problem.pddl"', 'problem = "nope.pddl"'))
     assert main(["opps", "."]) == 2
-    assert "relative to its directory" in capsys.readouterr().err
+    assert "relative to the directory of the file that names it" in capsys.readouterr().err
 
 
 def test_the_scenario_format_marks_the_required_keys():
@@ -233,3 +243,62 @@ def test_the_tutorial_says_in_plain_text_where_each_block_goes():
     for marker in re.finditer(r"<!-- (file|append): (\S+) -->", text):
         before = text[max(0, marker.start() - 300):marker.start()]
         assert marker.group(2) in before.split("\n\n")[-1], marker.group(0)
+
+
+def test_a_path_is_never_mixed_with_a_builtin(tmp_path, monkeypatch):
+    from proactive_logic.io.resources import builtin_examples, resolve
+
+    monkeypatch.chdir(tmp_path)
+    assert resolve("hiking") == builtin_examples()["hiking"]
+    assert resolve("breakfast/domain.pddl") == builtin_examples()["breakfast"] / "domain.pddl"
+    for written in ("./hiking", "../hiking", "/hiking", "hiking/../medication"):
+        assert resolve(written) == Path(written)
+    (tmp_path / "breakfast").mkdir()  # a local directory of the name: none of its files come from the built-in
+    (tmp_path / "breakfast" / "goals.txt").write_text("(made_breakfast)\n")
+    assert resolve("breakfast/domain.pddl") == Path("breakfast/domain.pddl")
+
+
+def test_the_bar_fits_the_terminal_it_is_drawn_on(monkeypatch):
+    from proactive_logic.progress import Progress
+
+    monkeypatch.delenv("COLUMNS", raising=False)
+    leader, follower = pty.openpty()
+    try:
+        os.set_blocking(leader, False)
+        import fcntl
+        import struct
+        import termios
+
+        fcntl.ioctl(follower, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 60, 0, 0))
+        with open(follower, "w", closefd=False) as stream:
+            with Progress(3, "work", stream=stream, delay=0) as bar:
+                bar.working_on("a note " * 30)
+        seen = os.read(leader, 65536).decode()
+    finally:
+        os.close(leader)
+        os.close(follower)
+    assert seen and all(len(part) <= 59 for part in seen.split("\r"))
+
+
+def test_check_all_shows_each_checks_phase(tmp_path):
+    code, out, terminal = in_a_terminal(["check", "--all", "--policy", "hirr"], tmp_path)
+    assert code == 0 and "as expected" in out
+    assert re.search(r"\((hirr)\): exploring the loop", terminal), terminal
+
+
+def test_a_trace_and_its_picture_call_unnamed_states_alike(tmp_path, capsys, monkeypatch):
+    from proactive_logic.picture.scene import build_scene, trace_overlay
+    from proactive_logic.scenario.loading import load
+
+    monkeypatch.setenv("COLUMNS", "250")
+    trace = tmp_path / "t.json"
+    assert main(["check", "medication", "--policy", "none", "--property", "G pills_taken", "--trace-out", str(trace)]) == 1
+    table = capsys.readouterr().out
+    steps = json.loads(trace.read_text())["steps"]
+    unnamed = [s for s in steps if s["name"] is None]
+    assert unnamed and all(re.search(rf"^{s['step']}\s+\| {s['shown_as']} ", table, re.M) for s in unnamed)
+    loaded = load("medication")
+    overlay, title = trace_overlay(trace, loaded.system)
+    scene = build_scene(loaded.system, overlay[0].state, title, overlay, title)
+    drawn = {n.key: n.name for n in scene.nodes}
+    assert all(drawn[o.state] == s["shown_as"] for o, s in zip(overlay, steps))

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import shlex
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,10 +18,10 @@ from ..loop.properties import PROPERTIES_FILE, Expectation, Property, read_prope
 from ..ltlf.syntax import parse
 from ..progress import Progress
 from ..report.loop import counterexample_table, trace_json, verdict_json, verdict_line
-from ..report.table import count, render, with_legend
+from ..report.table import count, fill, render, with_legend
 from ..report.table import verdict as as_expected
 from ..scenario.loading import Loaded, load
-from .common import answer, conventions_of, engine_of, pipeline_of, print_json, start_of, write_output
+from .common import answer, hint_path, conventions_of, engine_of, pipeline_of, print_json, start_of, write_output
 
 
 @dataclass(frozen=True)
@@ -87,7 +86,7 @@ def _check_one(loaded: Loaded, loops: Loops, args: argparse.Namespace) -> int:
                                      + one_line(f"% policy {verdict.policy}, K = {verdict.lookahead}, from {start_name}; "
                                                 f"values over den = {den}") + "\n"
                                      + one_line(f"% run: python -m proactive_logic.loop.asp_check "
-                                                f"{shlex.quote(args.facts_out)} {verdict.length}") + "\n"
+                                                f"{hint_path(args.facts_out)} {verdict.length}") + "\n"
                                      + facts)
     if args.trace_out and not verdict.holds:
         write_output(args.trace_out, json.dumps(trace_json(system, verdict, loaded.source, start_name), indent=2) + "\n")
@@ -139,21 +138,23 @@ def _check_all(loaded: Loaded, loops: Loops, args: argparse.Namespace) -> int:
     with Progress(len(jobs), "check --all") as progress:
         for job in jobs:
             prop, e = job.prop, job.expectation
-            progress.working_on(f"{prop.name} ({e.policy})")
-            verdict = check(job.loop, loaded.state(job.start), prop.formula, e.length, args.checker, args.solver_timeout)
+            verdict = check(job.loop, loaded.state(job.start), prop.formula, e.length, args.checker, args.solver_timeout,
+                            progress.part(f"{prop.name} ({e.policy})"))
             progress.advance()
             good = verdict.word == e.outcome
             ok = ok and good
             records.append({"property": prop.name, "says": prop.says, "expected": e.outcome, "as_expected": good,
                             "start": job.start, **verdict_json(loaded.system, verdict, loaded.source, job.start)})
-            rows.append([prop.name, verdict.policy, f"{job.start}, {verdict.lookahead}, {verdict.length}", e.outcome,
-                         verdict.word, as_expected(good), f"{verdict.traces:,}, {verdict.states:,}",
-                         f"{verdict.explore_seconds:.2f}+{verdict.search_seconds:.2f} s"])
+            rows.append([prop.name, verdict.policy, f"{job.start} {verdict.lookahead} {verdict.length}", e.outcome,
+                         verdict.word, as_expected(good), f"{verdict.traces:,} {verdict.states:,}",
+                         f"{verdict.explore_seconds:.2f}+{verdict.search_seconds:.2f}"])
     return answer(args, {"source": loaded.source, "properties": str(file), "checks": records, "all_as_expected": ok},
-                  lambda: [f"{file}: {count(len(properties), 'property', 'properties')}, {count(len(records), 'check')}",
-                           with_legend(render(["property", "policy", "from, K, H", "expected", "outcome", "verdict",
-                                               "traces, states", "time: loop+check"], rows, keep=(5,)),
-                                       "from: the start state; K: EqM's look-ahead; H: the traces' length; loop: "
-                                       "exploring the closed loop (the policy deciding, HIRR planning); check: the "
+                  lambda: [fill(f"{file}: {count(len(properties), 'property', 'properties')}, "
+                                f"{count(len(records), 'check')}"),
+                           with_legend(render(["property", "policy", "from K H", "expected", "outcome", "verdict",
+                                               "traces states", "seconds"], rows, keep=(5,)),
+                                       "from K H: the start state, EqM's look-ahead K and the traces' length H; "
+                                       "traces states: the traces and the distinct states checked; seconds: "
+                                       "exploring the closed loop (the policy deciding, HIRR planning) + the "
                                        "checker's search"),
                            "all as expected" if ok else "NOT ALL AS EXPECTED"], ok)

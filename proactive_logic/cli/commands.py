@@ -5,6 +5,7 @@ arguments name, call the layer that does the work and print with
 from __future__ import annotations
 
 import argparse
+import json
 import shlex
 import shutil
 import sys
@@ -27,7 +28,7 @@ from ..scenario.system import ScenarioSystem
 from ..verify.crosscheck import crosscheck
 from ..verify.reproduce import TABLES, reproduce
 from ..vocabulary import CROSSCHECK_ENGINES, AspEncoding, EngineName, PictureFormat, words
-from .common import answer, conventions_of, engine_of, lookahead_of, pipeline_of, print_json, start_of, write_output
+from .common import answer, hint_path, conventions_of, engine_of, lookahead_of, pipeline_of, print_json, start_of, write_output
 
 
 def cmd_opps(args: argparse.Namespace) -> int:
@@ -35,14 +36,21 @@ def cmd_opps(args: argparse.Namespace) -> int:
     lookahead = lookahead_of(loaded, args)
     engine = engine_of(loaded, args)
     states = loaded.all_states() if args.all_states else [loaded.state(start_of(loaded, args))]
-    prepare(engine, states, lookahead)
-    evaluations = [engine.evaluate(s, lookahead) for s in states]
-    if args.json:
-        objects = [evaluation_json(loaded.system, ev, engine.name) for ev in evaluations]
-        print_json({"states": objects} if args.all_states else objects[0])
-    else:
-        print(fill(f"{loaded.source}: K = {lookahead}, engine {engine.name}"))
-        print(evaluation_table(loaded, [(loaded.system.label(ev.state), ev) for ev in evaluations]))
+    with Progress(len(states) + 1, "opps") as progress:
+        progress.working_on(f"preparing {count(len(states), 'state')} ({engine.name})")
+        prepare(engine, states, lookahead)
+        progress.advance()
+        evaluations = []
+        for s in Progress.each_of(progress, states, lambda s: f"evaluating {loaded.system.label(s)}"):
+            evaluations.append(engine.evaluate(s, lookahead))
+        progress.working_on("writing the answer")
+        if args.json:
+            objects = [evaluation_json(loaded.system, ev, engine.name) for ev in evaluations]
+            text = json.dumps({"states": objects} if args.all_states else objects[0], indent=2)
+        else:
+            text = (fill(f"{loaded.source}: K = {lookahead}, engine {engine.name}") + "\n"
+                    + evaluation_table(loaded, [(loaded.system.label(ev.state), ev) for ev in evaluations]))
+    print(text)
     return ExitCode.OK
 
 
@@ -106,7 +114,8 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
                           progress.advance)
     bad = sum(not c.match for c in cells)
     return answer(args, {"cells": [c.to_json() for c in cells], "mismatches": bad},
-                  lambda: [reproduction_table(cells), f"{count(len(cells), 'cell')} compared, {count(bad, 'mismatch', 'mismatches')}"], not bad)
+                  lambda: [reproduction_table(cells),
+                                   fill(f"{count(len(cells), 'cell')} compared, {count(bad, 'mismatch', 'mismatches')}")], not bad)
 
 
 def cmd_crosscheck(args: argparse.Namespace) -> int:
@@ -122,9 +131,9 @@ def cmd_crosscheck(args: argparse.Namespace) -> int:
         report = crosscheck(loaded.system, engines, states, lookahead, progress)
 
     def text() -> list[str]:
-        lines = [f"{loaded.source}: K = {lookahead}, engines {', '.join(report.engines)}",
-                 f"{count(report.states, 'state')}, {count(report.quantities, 'quantity', 'quantities')} (every Opp_i(a, s, k), Eq and the choice), "
-                 f"{count(report.values, 'value')} compared: {count(len(report.mismatches), 'mismatch', 'mismatches')}"]
+        lines = [fill(f"{loaded.source}: K = {lookahead}, engines {', '.join(report.engines)}"),
+                 fill(f"{count(report.states, 'state')}, {count(report.quantities, 'quantity', 'quantities')} (every Opp_i(a, s, k), Eq and the choice), "
+                 f"{count(report.values, 'value')} compared: {count(len(report.mismatches), 'mismatch', 'mismatches')}")]
         if report.mismatches:
             rows = [[m.state, m.action or "-", m.kind, "-" if m.k is None else str(m.k),
                      "\n".join(f"{e}: {v}" for e, v in m.values.items())] for m in report.mismatches]
@@ -173,17 +182,31 @@ def cmd_graph(args: argparse.Namespace) -> int:
     else:
         title = f"{name}: the free-run from {start_of(loaded, args)}"
     start = overlay[0].state if overlay else loaded.state(start_of(loaded, args))
-    scene = build_scene(system, start, title, overlay, overlay_title)
-    write_atomically(args.output, draw(scene, fmt))
-    print(one_line(f"wrote {args.output} ({fmt}, {len(scene.nodes)} states, {len(scene.edges)} edges)"), file=sys.stderr)
+    with Progress(2, "graph") as progress:
+        progress.working_on("laying out the states")
+        scene = build_scene(system, start, title, overlay, overlay_title)
+        progress.advance(note=f"drawing {count(len(scene.nodes), 'state')} as {fmt}")
+        picture = draw(scene, fmt)
+    write_atomically(args.output, picture)
+    print(one_line(f"wrote {args.output} ({fmt}, {count(len(scene.nodes), 'state')}, "
+                   f"{count(len(scene.edges), 'edge')})"), file=sys.stderr)
     return ExitCode.OK
 
 
 def cmd_export_facts(args: argparse.Namespace) -> int:
-    from ..engines.asp import explicit_facts, factored_facts
-
     loaded = load(args.system)
     lookahead = lookahead_of(loaded, args)
+    with Progress(1, "export-facts") as progress:
+        progress.working_on(f"the facts of {loaded.source}")
+        header, facts = _facts(loaded, args, lookahead)
+    write_output(args.output, header + facts)
+    return ExitCode.OK
+
+
+def _facts(loaded, args: argparse.Namespace, lookahead: int) -> tuple[str, str]:
+    """``export-facts``' header (what to run) and facts."""
+    from ..engines.asp import explicit_facts, factored_facts
+
     system = loaded.system
     d = system.des_denominator()
     if args.encoding == AspEncoding.FACTORED:
@@ -208,10 +231,9 @@ def cmd_export_facts(args: argparse.Namespace) -> int:
     installed = " ".join(shlex.quote(str(encoding(p))) for p in programs)  # where this installation has them
     header = (one_line(f"% proactive-logic facts for {' '.join('encodings/' + p for p in programs)}, "
                        f"from {loaded.source}") + "\n"
-              + one_line(f"% run: python -m clingo {installed} {shlex.quote(args.output)} -c horizon={lookahead} -c den={d}")
+              + one_line(f"% run: python -m clingo {installed} {hint_path(args.output)} -c horizon={lookahead} -c den={d}")
               + "\n")
-    write_output(args.output, header + facts)
-    return ExitCode.OK
+    return header, facts
 
 
 def cmd_prove(args: argparse.Namespace) -> int:
@@ -281,7 +303,11 @@ def cmd_export(args: argparse.Namespace) -> int:
     loaded = load_scenario(args.scenario)
     system = loaded.system
     assert isinstance(system, ScenarioSystem)
-    write_output(args.output, dumps_explicit_system(system.named_slice(None, lookahead_of(loaded, args))))
+    lookahead = lookahead_of(loaded, args)
+    with Progress(1, "export") as progress:
+        progress.working_on(f"the states EqM needs at the named states, K = {lookahead}")
+        text = dumps_explicit_system(system.named_slice(None, lookahead))
+    write_output(args.output, text)
     return ExitCode.OK
 
 
@@ -291,7 +317,8 @@ def cmd_scenarios(args: argparse.Namespace) -> int:
     for name, directory in examples.items():
         kind = "scenario" if (directory / "scenario.toml").is_file() else "PDDL (recognize)"
         readme = directory / "README.md"
-        title = readme.read_text(encoding="utf-8").split("\n", 1)[0].lstrip("# ").strip() if readme.is_file() else ""
+        title = readme.read_text(encoding="utf-8").split("\n", 1)[0].lstrip("# ").replace("`", "").strip() \
+            if readme.is_file() else ""
         rows.append({"name": name, "kind": kind, "title": title, "directory": str(directory)})
     if args.json:
         print_json({"examples": rows})

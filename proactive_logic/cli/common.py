@@ -5,13 +5,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
+import shlex
 import sys
 from typing import Callable
 
 from ..engines.protocol import make_engine
 from ..errors import ExitCode, InputError, one_line
 from ..io.files import write_atomically
-from ..report.table import fill
 from ..model.conventions import NAMED as CONVENTIONS
 from ..model.conventions import Conventions
 from ..pipeline.decision import Pipeline
@@ -48,6 +49,12 @@ def start_of(loaded: Loaded, args: argparse.Namespace) -> str:
     return name
 
 
+def hint_path(output: str) -> str:
+    """An output file as a generated file's run hint names it: its absolute path,
+    shell-quoted, so the hint runs from any directory (``-``: standard input)."""
+    return "-" if output == "-" else shlex.quote(os.path.abspath(output))
+
+
 def write_output(output: str, text: str) -> None:
     """An output file, or standard output for ``-``."""
     if output == "-":
@@ -68,5 +75,5 @@ def answer(args: argparse.Namespace, document: dict, text: Callable[[], list[str
         print_json(document)
     else:
         for line in text():
-            print(fill(line))
+            print(line)
     return ExitCode.OK if ok else ExitCode.NEGATIVE

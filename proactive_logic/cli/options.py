@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 import shutil
 import textwrap
 from fractions import Fraction
@@ -116,11 +117,27 @@ MAX_SECONDS = 10**7
 
 
 def subcommand(sub, name: str, help: str, description: str) -> argparse.ArgumentParser:
-    epilog = "examples:\n" + "".join(f"  {line}\n" for line in EXAMPLES[name]) + "\n" + EXIT_CODES_HELP
-    # the description filled to the terminal as argparse fills the options; the epilog's lines kept as written
+    # the description filled to the terminal as argparse fills the options; a long example continued with "\"
     width = max(40, min(shutil.get_terminal_size((80, 24)).columns, 100) - 2)
+    epilog = "examples:\n" + "".join(f"  {shown}\n" for line in EXAMPLES[name] for shown in _continued(line, width)) \
+        + "\n" + EXIT_CODES_HELP
     return sub.add_parser(name, help=help, description=textwrap.fill(description, width), epilog=epilog,
                           formatter_class=argparse.RawDescriptionHelpFormatter)
+
+
+def _continued(example: str, width: int) -> list[str]:
+    """An example's lines at ``width``: a shell command broken between words,
+    each line but the last ending in `` \\`` (it runs as printed)."""
+    command, hash_, comment = example.partition("   #")
+    words = re.findall(r"(?:'[^']*'|\"[^\"]*\"|[^\s'\"])+", command)  # a quoted formula is one word
+    words += [f"  #{comment}"] if hash_ else []                             # a comment stays whole, last
+    lines: list[str] = []
+    for word in words:
+        if lines and len(lines[-1]) + 1 + len(word) <= width - 2:
+            lines[-1] += " " + word
+        else:
+            lines.append(("    " if lines else "") + word)
+    return [line + " \\" for line in lines[:-1]] + lines[-1:]
 
 
 def lookahead_option(p: argparse.ArgumentParser, default: int | None = None, help: str | None = None,

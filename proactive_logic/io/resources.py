@@ -25,11 +25,14 @@ def _find(source_dir: str, package: str, name: str, probe: str | None = None) ->
     raise InputError(None, None, f"{source_dir}/{name} is not installed with proactive-logic")
 
 
-def _packaged(package: str) -> Path | None:
+def _packaged(package: str) -> list[Path]:
+    """The directories in an installed data package (a namespace package: its
+    ``files()`` is no plain path, so each entry is asked for its own)."""
     try:
-        return Path(str(resources.files(package)))
+        root = resources.files(package)
     except ModuleNotFoundError:  # a source checkout that is not installed: no copies
-        return None
+        return []
+    return [Path(str(entry)) for entry in root.iterdir() if entry.is_dir()]
 
 
 def encoding(name: str) -> Path:
@@ -46,11 +49,11 @@ def builtin_examples() -> dict[str, Path]:
     """Every built-in example by name: the scenarios (a ``scenario.toml``) and
     the plain PDDL examples of ``recognize`` (a ``domain.pddl``)."""
     found: dict[str, Path] = {}
-    for root in (_SOURCE / "examples", _packaged("proactive_logic.builtin")):
-        if root is not None and root.is_dir():
-            for d in sorted(root.iterdir()):
-                if d.name not in found and ((d / "scenario.toml").is_file() or (d / "domain.pddl").is_file()):
-                    found[d.name] = d
+    source = _SOURCE / "examples"
+    for root in ([d for d in source.iterdir() if d.is_dir()] if source.is_dir() else [], _packaged("proactive_logic.builtin")):
+        for d in sorted(root, key=lambda d: d.name):
+            if d.name not in found and ((d / "scenario.toml").is_file() or (d / "domain.pddl").is_file()):
+                found[d.name] = d
     return found
 
 
@@ -58,10 +61,13 @@ def resolve(text: str | Path) -> Path:
     """A path as given, or a built-in example by name: ``hiking`` is the built-in
     scenario's directory and ``breakfast/domain.pddl`` a file of the built-in
     ``breakfast``, unless a file or directory of that name exists here (a path
-    wins over a name)."""
+    wins over a name, and a path written ``./hiking``, ``../x`` or ``/x`` is
+    never a name)."""
     path = Path(text)
-    if path.exists() or path.is_absolute() or not path.parts:
-        return path
+    written = str(text)
+    if (path.exists() or path.is_absolute() or not path.parts or written.startswith(("./", "../"))
+            or ".." in path.parts or Path(path.parts[0]).exists()):
+        return path  # a path: as given (a directory of the name here is never mixed with a built-in's files)
     home = builtin_examples().get(path.parts[0])
     if home is None:
         return path

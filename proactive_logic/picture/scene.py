@@ -91,11 +91,15 @@ class OverlayStep:
     next: StateKey | None
     label: str
     heeded: bool | None = None
+    shown_as: str | None = None  # the name the state had where the step was shown (check's table: u1, u2, ...)
 
 
 def build_scene(system: DynamicSystem, start: StateKey, title: str, overlay: list[OverlayStep] = (),
                 overlay_title: str | None = None, names: dict | None = None) -> Scene:
     names = dict(names or {})
+    for step in overlay:
+        if step.shown_as is not None:
+            names.setdefault(step.state, step.shown_as)
     clock = getattr(getattr(system, "scenario", None), "clock", None)
     depth: dict = {start: 0}
     edges: list[Edge] = []
@@ -244,6 +248,8 @@ def trace_overlay(path: Path | str, system: DynamicSystem) -> tuple[list[Overlay
         raise InputError(file, f"line {error.lineno} column {error.colno}", f"not valid JSON: {error.msg}") from None
     except RecursionError:
         raise InputError(file, None, "nested too deeply") from None
+    except InputError:                  # the file's own problem (missing, unreadable), already named
+        raise
     except ValueError as error:         # a duplicate key, as the explicit-system reader refuses them
         raise InputError(file, None, str(error)) from None
     if not isinstance(data, dict) or data.get("format") != TRACE_FORMAT:
@@ -279,7 +285,9 @@ def trace_overlay(path: Path | str, system: DynamicSystem) -> tuple[list[Overlay
         labels.append(label)
     _check_links(system, steps, states, outcomes, file)
     _check_choices(system, data, steps, states, file)
-    overlay = [OverlayStep(s, r, states[i + 1] if i + 1 < len(states) else None, labels[i], heeded[i])
+    shown = [step.get("shown_as") if isinstance(step.get("shown_as"), str) and step.get("name") is None else None
+             for step in steps]  # the unnamed states as check's table called them
+    overlay = [OverlayStep(s, r, states[i + 1] if i + 1 < len(states) else None, labels[i], heeded[i], shown[i])
                for i, (s, r) in enumerate(zip(states, outcomes))]
     title = (f"counterexample trace, policy {data.get('policy', '?')}, K = {data.get('lookahead', '?')}: "
              f"{data.get('formula', '')}")

@@ -31,9 +31,11 @@ def _activity_or_rest(system: DynamicSystem, state, chosen: str | None) -> str:
     return f"- ({DEAD_END})" if _dead_end(system, state) else "-"
 
 
-def _legend(system: DynamicSystem, states, opportunities: bool, intention: bool) -> tuple[str, ...]:
-    return (OPP_LEGEND if opportunities else "", ANY_LEGEND if opportunities else "",
-                  INTENTION_LEGEND if intention else "",
+def _legend(system: DynamicSystem, states, rows: list[list[str]], intention: bool) -> tuple[str, ...]:
+    """The legend of the notation the ``rows`` use (and only that)."""
+    shown = "\n".join(cell for row in rows for cell in row)
+    return (OPP_LEGEND if "Opp_" in shown else "", ANY_LEGEND if "(any)" in shown else "",
+            INTENTION_LEGEND if intention and f"\n{NO_INTENTION}\n" in f"\n{shown}\n" else "",
             DEAD_END_LEGEND if any(_dead_end(system, s) for s in states) else "")
 
 
@@ -104,7 +106,7 @@ def decision_table(loaded: Loaded, decisions: list[tuple[str, Decision]]) -> str
             row.append("\n".join(grouped_lines(system, eqm)) or "-")
         row.append(_activity_or_rest(system, d.state, decision_activity(system, d, d.chosen) if d.chosen else None))
         rows.append(row)
-    return with_legend(render(headers, rows), *_legend(system, [d.state for _, d in decisions], True, mode != "eqm"))
+    return with_legend(render(headers, rows), *_legend(system, [d.state for _, d in decisions], rows, mode != "eqm"))
 
 
 def evaluation_table(loaded: Loaded, evaluations: list[tuple[str, Evaluation]]) -> str:
@@ -122,7 +124,7 @@ def evaluation_table(loaded: Loaded, evaluations: list[tuple[str, Evaluation]]) 
             ]
         )
     return with_legend(render(["state", "Des", "Eq", "opportunities inferred", "activity chosen"], rows),
-                       *_legend(system, [ev.state for _, ev in evaluations], True, False))
+                       *_legend(system, [ev.state for _, ev in evaluations], rows, False))
 
 
 def reproduction_table(cells: list[Cell]) -> str:

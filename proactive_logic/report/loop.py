@@ -106,12 +106,14 @@ def trace_json(system: DynamicSystem, v: Verdict, source: str, start: str) -> di
     cx = v.counterexample
     assert cx is not None
     steps = []
+    shown = state_names(system, [step.state for step in cx.steps])
     for step in cx.steps:
         obs = step.observation
         steps.append({
             "step": step.position,
             "state": system.label(step.state),
             "name": getattr(system, "name_of", lambda s: None)(step.state),
+            "shown_as": shown[step.state],  # the name in check's table (u1, u2, ... for an unnamed state)
             "atoms": sorted(system.atoms(step.state)),
             "added": sorted(step.added),
             "removed": sorted(step.removed),

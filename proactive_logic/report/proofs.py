@@ -18,8 +18,10 @@ def proof_table(records: list[ProofRecord], output_dir: str) -> str:
     files = sorted({Path(r.file).name for r in records if r.file})
     return with_legend(render(["theorem", "scope", "z3", "cvc5", "time", "expected", "outcome", "verdict"], rows,
                               keep=(7,)),
-                       "z3, cvc5: each solver's answer (unsat: no counterexample, so proved; confirmed: it agrees "
-                       "with the countermodel's degrees)",
+                       "z3, cvc5: each solver's answer (unsat: no counterexample, so proved"
+                       + ("; sat: a countermodel found" if any("sat" in (r.z3, r.cvc5) for r in records) else "")
+                       + ("; confirmed: it agrees with the countermodel's degrees"
+                          if any("confirmed" in (r.z3, r.cvc5) for r in records) else "") + ")",
                        f"written to {output_dir}: {', '.join(files)}" if files else "")
 
 

@@ -34,7 +34,9 @@ def render(headers: list[str], rows: list[list[str]], width: int | None = None, 
     """The table, at most ``width`` (default :func:`terminal_width`) characters
     wide; the columns numbered in ``keep`` are never wrapped (a verdict)."""
     limit = terminal_width() if width is None else width
-    columns = [[h] + [row[i] for row in rows] for i, h in enumerate(headers)]
+    rows = [[cell.expandtabs() for cell in row] + [""] * (len(headers) - len(row)) for row in rows]
+    headers = [h.expandtabs() for h in headers]
+    columns = [[h] + [row[i] for row in _sample(rows)] for i, h in enumerate(headers)]
     widths = _fit(columns, limit - 3 * (len(headers) - 1), keep)
     head = [_wrap(h, w) for h, w in zip(headers, widths)]
     split_rows = [[_wrap(cell, w) for cell, w in zip(row, widths)] for row in rows]
@@ -59,7 +61,7 @@ def fill(text: str, indent: str = "", width: int | None = None) -> str:
             continue
         lead = line[: len(line) - len(line.lstrip(" "))]
         out.extend(textwrap.wrap(line, max(limit, 20), initial_indent="", subsequent_indent=lead + indent + CONTINUED,
-                                 break_on_hyphens=False, drop_whitespace=True) or [""])
+                                 break_on_hyphens=False, drop_whitespace=True) or [""])  # a word breaks only if longer than a line
     return "\n".join(out)
 
 
@@ -76,12 +78,28 @@ def with_legend(table: str, *entries: str) -> str:
     return f"{table}\n{notes}" if notes else table
 
 
+SAMPLE = 150
+"""The widths of a table of more rows are fitted on this many of them (evenly
+spread, with the row of each column's longest line): the fitting costs
+``columns^2`` passes over the rows it looks at."""
+
+
+def _sample(rows: list[list[str]]) -> list[list[str]]:
+    if len(rows) <= SAMPLE:
+        return rows
+    longest = {max(range(len(rows)), key=lambda r: max(len(line) for line in rows[r][i].split("\n")))
+               for i in range(len(rows[0]))}
+    step = len(rows) / SAMPLE
+    return [rows[r] for r in sorted(longest | {int(k * step) for k in range(SAMPLE)})]
+
+
 def _fit(columns: list[list[str]], available: int, keep: tuple[int, ...] = ()) -> list[int]:
     """Column widths of total at most ``available`` (when the columns' natural
-    widths do not fit): from the longest word of each header (at least
-    :data:`NARROWEST`), each character goes to the column where it saves the
-    most lines of the table, a word broken costing :data:`BROKEN` lines; what
-    saves nothing goes to the widest columns."""
+    widths do not fit), chosen to make the table short: from the longest word
+    of each header (at least :data:`NARROWEST`), each character goes to the
+    column where it saves the most (:func:`cost`: the rows' heights, a word
+    broken counting :data:`BROKEN` lines, then the lines of all cells), and
+    characters are then moved between columns while that saves more."""
     natural = [max(len(line) for cell in column for line in cell.split("\n")) for column in columns]
     if sum(natural) <= available:
         return natural
@@ -95,50 +113,47 @@ def _fit(columns: list[list[str]], available: int, keep: tuple[int, ...] = ()) -
         """The lines of each cell of column ``i`` at width ``w``, and its words broken."""
         found = measured[i].get(w)
         if found is None:
-            found = measured[i][w] = ([len(_wrap(cell, w)) for cell in columns[i]],
-                                      sum(len(c.rstrip()) > w for cell in columns[i] for c in _chunks(cell)))
+            wrapped = [_wrapped(cell, w) for cell in columns[i]]
+            found = measured[i][w] = ([len(lines) for lines, _ in wrapped], sum(b for _, b in wrapped))
         return found
+
+    def cost(ws: list[int]) -> int:
+        now = [measure(i, w) for i, w in enumerate(ws)]
+        heights = sum(max(lines[r] for lines, _ in now) for r in range(len(columns[0])))
+        broken = sum(b for _, b in now)
+        cells = sum(sum(lines) for lines, _ in now)
+        return (heights + BROKEN * broken) * 10**6 + cells
 
     budget = available - sum(widths)
     while budget > 0:
-        best = None  # (lines saved per character, column, characters)
+        now = cost(widths)
+        best = None  # (saved per character, column, characters)
         for i in range(len(columns)):
             room = min(natural[i] - widths[i], budget)
-            if room <= 0:
-                continue
-            rest = [measure(j, widths[j])[0] for j in range(len(columns)) if j != i]
-            tallest = [max((h[r] for h in rest), default=1) for r in range(len(columns[i]))]
-            lines, broken = measure(i, widths[i])
-            now = sum(map(max, tallest, lines)) + BROKEN * broken
-            for step in sorted({1, 2, 4, 8, 16, room} & set(range(1, room + 1))):
-                lines, broken = measure(i, widths[i] + step)
-                saved = now - sum(map(max, tallest, lines)) - BROKEN * broken
+            for step in (s for s in (1, 2, 4, 8, 16, room) if 0 < s <= room):
+                trial = widths[:i] + [widths[i] + step] + widths[i + 1:]
+                saved = now - cost(trial)
                 if saved > 0 and (best is None or saved / step > best[0]):
                     best = (saved / step, i, step)
         if best is None:
             break
         widths[best[1]] += best[2]
         budget -= best[2]
-
-    while budget > 0 and any(w < n for w, n in zip(widths, natural)):  # saves no line: to the widest
+    while budget > 0 and any(w < n for w, n in zip(widths, natural)):  # saves nothing: to the widest
         i = max(range(len(columns)), key=lambda j: natural[j] - widths[j])
         widths[i] += 1
         budget -= 1
-
-    def cost(ws: list[int]) -> int:
-        columns_now = [measure(i, w) for i, w in enumerate(ws)]
-        return (sum(max(lines[r] for lines, _ in columns_now) for r in range(len(columns[0])))
-                + BROKEN * sum(broken for _, broken in columns_now))
-
     improved = True
-    while improved:  # the greedy choice is myopic: move characters between columns while that saves lines
+    while improved:  # the greedy choice is myopic: move characters between columns while that saves
         improved = False
         now = cost(widths)
         for i in range(len(columns)):
             for j in range(len(columns)):
+                if i == j or i in keep:
+                    continue
                 for step in range(1, 17):
-                    if i == j or i in keep or widths[i] - step < NARROWEST or widths[j] + step > natural[j]:
-                        continue
+                    if widths[i] - step < NARROWEST or widths[j] + step > natural[j]:
+                        break
                     trial = list(widths)
                     trial[i] -= step
                     trial[j] += step
@@ -159,7 +174,13 @@ def _chunks(line: str) -> list[str]:
 
 
 def _wrap(cell: str, width: int) -> list[str]:
+    return _wrapped(cell, width)[0]
+
+
+def _wrapped(cell: str, width: int) -> tuple[list[str], int]:
+    """The lines of ``cell`` at ``width`` and how many words had to be broken."""
     lines: list[str] = []
+    broken = 0
     indent = CONTINUED if width > 2 * len(CONTINUED) + 2 else ""
     for line in cell.split("\n"):
         if len(line) <= width:
@@ -167,16 +188,17 @@ def _wrap(cell: str, width: int) -> list[str]:
             continue
         current = ""
         for chunk in _chunks(line):
-            if current and len(current) + len(chunk.rstrip()) > width:
+            if current.strip() and len(current) + len(chunk.rstrip()) > width:
                 lines.append(current.rstrip())
                 current = indent
             current += chunk
             while len(current.rstrip()) > width:  # a chunk longer than the column: broken
                 lines.append(current[:width])
                 current = indent + current[width:]
+                broken += 1
         if current.strip():
             lines.append(current.rstrip())
-    return lines
+    return lines, broken
 
 
 def _lines(cells: list[list[str]], widths: list[int]) -> list[str]:

@@ -117,8 +117,8 @@ def _pddl(r: Reader, top: dict, file: Path) -> PddlModel:
     paths = {key: Path(r.string(top[key], key)) for key in ("domain", "problem")}
     for key, path in paths.items():
         if not path.exists():
-            raise r.fail(key, f"{path}: no such file (a path in a scenario file is relative to its directory, "
-                              f"{path.parent if path.parent != Path('') else '.'})")
+            raise r.fail(key, f"{path}: no such file (a path in a scenario file is relative to the directory "
+                              f"of the file that names it)")
     return PddlModel.load(paths["domain"], paths["problem"])
 
 

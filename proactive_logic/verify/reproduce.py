@@ -68,7 +68,7 @@ def _chosen_cell(table: str, row: dict, label: str, loaded: Loaded, d: Decision)
     paper = row.get("chosen")
     computed = decision_activity(loaded.system, d, d.chosen) if d.chosen else "-"
     if d.chosen is not None:
-        computed += f"  [{d.chosen.source}: Opp_{d.chosen.kind}({d.chosen.action}, s, {d.chosen.k}) = {format_decimal(d.chosen.degree)}]"
+        computed += f" [{d.chosen.source}: Opp_{d.chosen.kind}({d.chosen.action}, s, {d.chosen.k}) = {format_decimal(d.chosen.degree)}]"
     if not paper:
         return Cell(table, label, "chosen", "-", computed, d.chosen is None)
     ok = (
