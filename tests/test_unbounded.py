@@ -155,6 +155,15 @@ def _named_in_order(text: str) -> str:
     return re.sub(r"[$?]x\d+", lambda m: names.setdefault(m.group(0), f"{m.group(0)[0]}v{len(names)}"), text)
 
 
+def _same_assertions(one: str, other: str) -> bool:
+    """Both queries assert the same terms (read into one context, where equal terms are one term)."""
+    if _named_in_order(one) == _named_in_order(other):
+        return True
+    ctx = z3.Context()
+    a, b = z3.parse_smt2_string(one, ctx=ctx), z3.parse_smt2_string(other, ctx=ctx)
+    return len(a) == len(b) and all(x.eq(y) for x, y in zip(a, b))
+
+
 def test_the_stored_queries_are_the_ones_prove_writes(tmp_path):
     # as they are made: by the command, in a process of its own (z3's printer shares
     # subterms by what else its context holds, so a process that built other queries
@@ -162,10 +171,14 @@ def test_the_stored_queries_are_the_ones_prove_writes(tmp_path):
     done = subprocess.run([sys.executable, "-m", "proactive_logic", "prove", "--scope", "unbounded",
                            "--output-dir", str(tmp_path)], capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
-    written = {p.name: _named_in_order(p.read_text()) for p in (tmp_path / "unbounded").glob("*.smt2")}
-    stored = {p.name: _named_in_order(p.read_text()) for p in STORED.glob("*.smt2")}
-    assert written == stored, f"{sorted(n for n in written if written[n] != stored.get(n))}: regenerate with " \
-                              "proactive prove --scope unbounded --output-dir proofs"
+    written = {p.name: p.read_text() for p in (tmp_path / "unbounded").glob("*.smt2")}
+    stored = {p.name: p.read_text() for p in STORED.glob("*.smt2")}
+    assert set(written) == set(stored), "regenerate with proactive prove --scope unbounded --output-dir proofs"
+    # the same assertions, term for term; z3's printer shares subterms in lets as the history of the context
+    # the query was built in suggests (which solver attempts ran before, and how long they took), so the text
+    # may differ in its lets alone
+    differ = [name for name in written if not _same_assertions(written[name], stored[name])]
+    assert not differ, f"{differ}: regenerate with proactive prove --scope unbounded --output-dir proofs"
     assert json.loads((tmp_path / "unbounded" / "manifest.json").read_text()) == \
         json.loads((STORED / "manifest.json").read_text())
 
