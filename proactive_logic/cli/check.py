@@ -21,7 +21,7 @@ from ..report.loop import counterexample_table, trace_json, verdict_json, verdic
 from ..report.table import count, fill, render, with_legend
 from ..report.table import verdict as as_expected
 from ..scenario.loading import Loaded, load
-from .common import answer, hint_path, conventions_of, engine_of, pipeline_of, print_json, start_of, write_output
+from .common import answer, hint_path, shown, conventions_of, engine_of, pipeline_of, print_json, start_of, write_output
 
 
 @dataclass(frozen=True)
@@ -125,6 +125,14 @@ def _jobs(loaded: Loaded, loops: Loops, file: Path, properties: list[Property], 
     return jobs
 
 
+def _properties_of(args: argparse.Namespace, loaded: Loaded) -> str:
+    """The scenario's properties file, as the answer names it (a built-in's by its name)."""
+    assert loaded.scenario is not None
+    given = args.system if args.system is not None else "hiking"  # the default is the built-in hiking
+    where = shown(given, loaded.scenario.directory)
+    return f"{where}, {PROPERTIES_FILE}" if where.endswith("(built-in)") else str(loaded.scenario.directory / PROPERTIES_FILE)
+
+
 def _check_all(loaded: Loaded, loops: Loops, args: argparse.Namespace) -> int:
     if args.properties:
         file = resolve(args.properties)
@@ -149,7 +157,8 @@ def _check_all(loaded: Loaded, loops: Loops, args: argparse.Namespace) -> int:
                          verdict.word, as_expected(good), f"{verdict.traces:,} {verdict.states:,}",
                          f"{verdict.explore_seconds:.2f}+{verdict.search_seconds:.2f}"])
     return answer(args, {"source": loaded.source, "properties": str(file), "checks": records, "all_as_expected": ok},
-                  lambda: [fill(f"{file}: {count(len(properties), 'property', 'properties')}, "
+                  lambda: [fill(f"{shown(args.properties, file) if args.properties else _properties_of(args, loaded)}: "
+                                f"{count(len(properties), 'property', 'properties')}, "
                                 f"{count(len(records), 'check')}"),
                            with_legend(render(["property", "policy", "from K H", "expected", "outcome", "verdict",
                                                "traces states", "seconds"], rows, keep=(5,)),

@@ -28,7 +28,7 @@ from ..scenario.system import ScenarioSystem
 from ..verify.crosscheck import crosscheck
 from ..verify.reproduce import TABLES, reproduce
 from ..vocabulary import CROSSCHECK_ENGINES, AspEncoding, EngineName, PictureFormat, words
-from .common import answer, hint_path, conventions_of, engine_of, lookahead_of, pipeline_of, print_json, start_of, write_output
+from .common import answer, hint_path, shown, conventions_of, engine_of, lookahead_of, pipeline_of, print_json, start_of, write_output
 
 
 def cmd_opps(args: argparse.Namespace) -> int:
@@ -48,7 +48,7 @@ def cmd_opps(args: argparse.Namespace) -> int:
             objects = [evaluation_json(loaded.system, ev, engine.name) for ev in evaluations]
             text = json.dumps({"states": objects} if args.all_states else objects[0], indent=2)
         else:
-            text = (fill(f"{loaded.source}: K = {lookahead}, engine {engine.name}") + "\n"
+            text = (fill(f"{shown(args.system, loaded.source)}: K = {lookahead}, engine {engine.name}") + "\n"
                     + evaluation_table(loaded, [(loaded.system.label(ev.state), ev) for ev in evaluations]))
     print(text)
     return ExitCode.OK
@@ -131,7 +131,7 @@ def cmd_crosscheck(args: argparse.Namespace) -> int:
         report = crosscheck(loaded.system, engines, states, lookahead, progress)
 
     def text() -> list[str]:
-        lines = [fill(f"{loaded.source}: K = {lookahead}, engines {', '.join(report.engines)}"),
+        lines = [fill(f"{shown(args.system, loaded.source)}: K = {lookahead}, engines {', '.join(report.engines)}"),
                  fill(f"{count(report.states, 'state')}, {count(report.quantities, 'quantity', 'quantities')} (every Opp_i(a, s, k), Eq and the choice), "
                  f"{count(report.values, 'value')} compared: {count(len(report.mismatches), 'mismatch', 'mismatches')}")]
         if report.mismatches:

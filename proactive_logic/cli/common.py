@@ -8,11 +8,13 @@ import json
 import os
 import shlex
 import sys
+from pathlib import Path
 from typing import Callable
 
 from ..engines.protocol import make_engine
 from ..errors import ExitCode, InputError, one_line
 from ..io.files import write_atomically
+from ..io.resources import resolve
 from ..model.conventions import NAMED as CONVENTIONS
 from ..model.conventions import Conventions
 from ..pipeline.decision import Pipeline
@@ -47,6 +49,14 @@ def start_of(loaded: Loaded, args: argparse.Namespace) -> str:
         raise InputError(loaded.source, "--state", "give the start state with --state (this system has no initial state)")
     loaded.state(name)
     return name
+
+
+def shown(given: str | None, path: str | Path) -> str:
+    """How an answer names its input: a built-in example by the name it was given
+    by (``hiking (built-in)``), else the path read."""
+    if given is not None and resolve(given) != Path(given):
+        return f"{given} (built-in)"
+    return str(path)
 
 
 def hint_path(output: str) -> str:
