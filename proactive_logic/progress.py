@@ -30,7 +30,7 @@ class Progress:
         self.what = what
         self.stream = stream if stream is not None else sys.stderr
         self.enabled = enabled_here and bool(getattr(self.stream, "isatty", lambda: False)())
-        self.line = max(20, min(LINE, _columns(self.stream) - 1))
+        self.line = max(20, min(LINE, terminal_columns(self.stream, LINE + 1) - 1))
         self.delay = delay if delay is not None else _delay()
         self.tick = tick
         self.start = time.monotonic()
@@ -135,13 +135,15 @@ class Part:
             self.working_on(note)
 
 
-def _columns(stream: TextIO) -> int:
-    """The width of the terminal the bar is drawn on: ``COLUMNS``, else the
-    stream's own terminal (not standard output's: that may be a file)."""
+def terminal_columns(stream: TextIO, fallback: int) -> int:
+    """The width of the terminal ``stream`` writes to: ``COLUMNS`` if set, else
+    that terminal's (a bar on standard error is sized by its own terminal, not by
+    standard output's, which may be a file), else ``fallback``.  The one width
+    every table, paragraph, help text and bar is fitted to."""
     given = os.environ.get("COLUMNS", "")
     if given.isdigit() and int(given) > 0:
         return int(given)
     try:
-        return os.get_terminal_size(stream.fileno()).columns
+        return os.get_terminal_size(stream.fileno()).columns or fallback
     except (AttributeError, OSError, ValueError):
-        return LINE + 1
+        return fallback

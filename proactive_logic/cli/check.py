@@ -11,16 +11,17 @@ from pathlib import Path
 
 from ..errors import ExitCode, InputError, one_line
 from ..io.files import check_writable, distinct_outputs
-from ..io.resources import builtin_scenario, resolve
+from ..io.resources import DEFAULT_SCENARIO, builtin_scenario, resolve
 from ..loop.check import check, check_vocabulary, mentions_intention
 from ..loop.closed_loop import ClosedLoop, Policy, loop_of
 from ..loop.properties import PROPERTIES_FILE, Expectation, Property, read_properties
 from ..ltlf.syntax import parse
 from ..progress import Progress
 from ..report.loop import counterexample_table, trace_json, verdict_json, verdict_line
-from ..report.table import count, fill, render, with_legend
+from ..report.table import fill, render, with_legend
 from ..report.table import verdict as as_expected
 from ..scenario.loading import Loaded, load
+from ..vocabulary import count
 from .common import answer, hint_path, shown, conventions_of, engine_of, pipeline_of, print_json, start_of, write_output
 
 
@@ -128,7 +129,7 @@ def _jobs(loaded: Loaded, loops: Loops, file: Path, properties: list[Property], 
 def _properties_of(args: argparse.Namespace, loaded: Loaded) -> str:
     """The scenario's properties file, as the answer names it (a built-in's by its name)."""
     assert loaded.scenario is not None
-    given = args.system if args.system is not None else "hiking"  # the default is the built-in hiking
+    given = args.system if args.system is not None else DEFAULT_SCENARIO
     where = shown(given, loaded.scenario.directory)
     return f"{where}, {PROPERTIES_FILE}" if where.endswith("(built-in)") else str(loaded.scenario.directory / PROPERTIES_FILE)
 

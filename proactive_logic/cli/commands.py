@@ -22,12 +22,12 @@ from ..pipeline.decision import MODES
 from ..progress import Progress
 from ..report.recognition import recognition_lines
 from ..report.decisions import decision_table, evaluation_json, evaluation_table, reproduction_table, step_json
-from ..report.table import count, fill, render
+from ..report.table import fill, render
 from ..scenario.loading import load, load_scenario
 from ..scenario.system import ScenarioSystem
 from ..verify.crosscheck import crosscheck
 from ..verify.reproduce import TABLES, reproduce
-from ..vocabulary import CROSSCHECK_ENGINES, AspEncoding, EngineName, PictureFormat, words
+from ..vocabulary import CROSSCHECK_ENGINES, AspEncoding, EngineName, PictureFormat, count, words
 from .common import answer, hint_path, shown, conventions_of, engine_of, lookahead_of, pipeline_of, print_json, start_of, write_output
 
 

@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 import math
 import re
-import shutil
 import textwrap
 from fractions import Fraction
 
@@ -20,6 +19,7 @@ from ..errors import EXIT_MEANINGS, ExitCode
 from ..exact import parse_fraction
 from ..hirr.planner import DEFAULT_PLANNER, DEFAULT_TIMEOUT
 from ..model.conventions import MAX_LOOKAHEAD, NAMED as CONVENTIONS
+from ..report.table import terminal_width
 from ..vocabulary import CLI_ENGINES, AspEncoding
 
 EXIT_CODES_HELP = "exit codes:\n" + "".join(f"  {int(code):<3} {meaning}\n" for code, meaning in EXIT_MEANINGS.items())
@@ -118,7 +118,7 @@ MAX_SECONDS = 10**7
 
 def subcommand(sub, name: str, help: str, description: str) -> argparse.ArgumentParser:
     # the description filled to the terminal as argparse fills the options; a long example continued with "\"
-    width = max(40, min(shutil.get_terminal_size((80, 24)).columns, 100) - 2)
+    width = max(40, min(terminal_width(), 100) - 2)
     epilog = "examples:\n" + "".join(f"  {shown}\n" for line in EXAMPLES[name] for shown in _continued(line, width)) \
         + "\n" + EXIT_CODES_HELP
     return sub.add_parser(name, help=help, description=textwrap.fill(description, width), epilog=epilog,

@@ -7,6 +7,7 @@ installed package carries copies as ``proactive_logic.encodings`` and
 
 from __future__ import annotations
 
+import functools
 from importlib import resources
 from pathlib import Path
 
@@ -40,11 +41,16 @@ def encoding(name: str) -> Path:
     return _find("encodings", "proactive_logic.encodings", name)
 
 
-def builtin_scenario(name: str = "hiking") -> Path:
+DEFAULT_SCENARIO = "hiking"
+"""The built-in scenario a command runs on when it is given none."""
+
+
+def builtin_scenario(name: str = DEFAULT_SCENARIO) -> Path:
     """The built-in scenario directory (``examples/NAME``)."""
     return _find("examples", "proactive_logic.builtin", name, "scenario.toml")
 
 
+@functools.cache
 def builtin_examples() -> dict[str, Path]:
     """Every built-in example by name: the scenarios (a ``scenario.toml``) and
     the plain PDDL examples of ``recognize`` (a ``domain.pddl``)."""

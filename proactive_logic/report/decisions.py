@@ -21,14 +21,15 @@ DEAD_END = "dead end: the free-run ends here"
 DEAD_END_LEGEND = "a dead end has no future, so nothing can be inferred there"
 
 
-def _dead_end(system: DynamicSystem, state) -> bool:
+def dead_end(system: DynamicSystem, state) -> bool:
+    """The free-run ends at ``state``: it has no successor."""
     return not system.successors(state)
 
 
 def _activity_or_rest(system: DynamicSystem, state, chosen: str | None) -> str:
     if chosen is not None:
         return chosen
-    return f"- ({DEAD_END})" if _dead_end(system, state) else "-"
+    return f"- ({DEAD_END})" if dead_end(system, state) else "-"
 
 
 def _legend(system: DynamicSystem, states, rows: list[list[str]], intention: bool) -> tuple[str, ...]:
@@ -36,7 +37,7 @@ def _legend(system: DynamicSystem, states, rows: list[list[str]], intention: boo
     shown = "\n".join(cell for row in rows for cell in row)
     return (OPP_LEGEND if "Opp_" in shown else "", ANY_LEGEND if "(any)" in shown else "",
             INTENTION_LEGEND if intention and f"\n{NO_INTENTION}\n" in f"\n{shown}\n" else "",
-            DEAD_END_LEGEND if any(_dead_end(system, s) for s in states) else "")
+            DEAD_END_LEGEND if any(dead_end(system, s) for s in states) else "")
 
 
 def opportunity_json(o: Opportunity, with_source: bool = False) -> dict:

@@ -12,7 +12,7 @@ from ..model.system import DynamicSystem
 from ..model.atoms import family
 from ..model.naming import UNNAMED_LEGEND, name_unnamed
 from ..vocabulary import NO_INTENTION, count
-from .decisions import DEAD_END, DEAD_END_LEGEND, INTENTION_LEGEND
+from .decisions import DEAD_END, DEAD_END_LEGEND, INTENTION_LEGEND, dead_end
 from .table import fill, render, with_legend
 from ..loop.check import Verdict
 from ..loop.replay import Counterexample
@@ -67,12 +67,13 @@ def counterexample_table(system: DynamicSystem, cx: Counterexample) -> str:
         return [f"+{a}" for a in sorted(added) if not hidden(a)] + [f"-{a}" for a in sorted(removed) if not hidden(a)]
 
     names = state_names(system, [step.state for step in cx.steps])
-    unnamed = any(getattr(system, "name_of", lambda s: s)(step.state) is None for step in cx.steps)
+    name_of = getattr(system, "name_of", None)
+    unnamed = name_of is not None and any(name_of(step.state) is None for step in cx.steps)
     dead_ends = False
     for step in cx.steps:
         turn = step.turn
         robot = [turn.activity]
-        if not system.successors(step.state):
+        if dead_end(system, step.state):
             robot[0] += f" ({DEAD_END})"
             dead_ends = True
         if turn.chosen is not None:

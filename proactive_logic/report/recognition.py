@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-from ..vocabulary import NO_INTENTION
-from .table import count
+from ..vocabulary import NO_INTENTION, count
 
 
 def recognition_lines(result: dict) -> list[str]:

@@ -13,10 +13,10 @@ wider than a very narrow terminal.
 from __future__ import annotations
 
 import re
-import shutil
+import sys
 import textwrap
 
-from ..vocabulary import count  # noqa: F401  (the reports' one way to write a number and its noun)
+from ..progress import terminal_columns
 
 NARROWEST = 6
 """No column is wrapped narrower than this."""
@@ -26,8 +26,8 @@ CONTINUED = "  "
 
 
 def terminal_width() -> int:
-    """``COLUMNS``, else the terminal's width, else 80."""
-    return shutil.get_terminal_size((80, 24)).columns
+    """``COLUMNS``, else the width of standard output's terminal, else 80."""
+    return terminal_columns(sys.stdout, 80)
 
 
 def render(headers: list[str], rows: list[list[str]], width: int | None = None, keep: tuple[int, ...] = ()) -> str:
