@@ -52,11 +52,13 @@ reference by the test suite and by ``--engines reference,vector``."""
 
 
 class Mode(StrEnum):
-    """The paper's three proactive systems (section 4): ``run --mode``, a run's ``mode``."""
+    """The paper's three proactive systems (section 4) and early integration
+    (its future work, ``docs/early-integration.md``): ``run --mode``, a run's ``mode``."""
 
     HIRR = "hirr"
     EQM = "eqm"
     INTEGRATED = "integrated"
+    EARLY = "early"
 
 
 class PolicyName(StrEnum):
@@ -66,6 +68,7 @@ class PolicyName(StrEnum):
     HIRR = "hirr"
     EQM = "eqm"
     INTEGRATED = "integrated"
+    EARLY = "early"
 
     @property
     def mode(self) -> Mode | None:
@@ -113,6 +116,9 @@ def words(values: Iterable[str]) -> str:
     """``a, b, c``: the spellings of an enum (or any choices) for messages and help."""
     return ", ".join(str(v) for v in values)
 
+
+COLLECTIVE = "+"
+"""Joins the humans of a collective intention: ``ann+ben`` (``[hirr] collaboration``)."""
 
 NO_INTENTION = "none"
 """How every table and answer writes "no unique intention" (the paper's tables write "?")."""

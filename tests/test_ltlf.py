@@ -33,6 +33,7 @@ def test_precedence_and_associativity():
     assert parse("eq != 1/3") == Compare("eq", "!=", Fraction(1, 3))
     assert parse("did(gather(water_bottle))") == Did("gather(water_bottle)")
     assert parse("intends(hiking)") == Intends("hiking")
+    assert parse("intends(ann, hiking)") == Intends("hiking", human="ann") and str(Intends("hiking", human="ann")) == "intends(ann,hiking)"
     assert parse("time(3)") == Atom("time(3)")
     assert parse("desk(x)") == Atom("desk(x)")  # a keyword prefix is still an atom
 
@@ -46,7 +47,8 @@ def test_precedence_and_associativity():
     ("des < 2", 7, "outside [0, 1]"),
     ("des < x", 7, "a number"),
     ("did(a, b)", 1, "takes one argument"),
-    ("intends", 1, "takes one argument"),
+    ("intends", 1, "takes a goal, or a human and a goal"),
+    ("intends(a, b, c)", 1, "takes a goal, or a human and a goal"),
     ("Outside(user)", 1, "unexpected"),
 ])
 def test_syntax_errors_name_the_column(text, column, expected):

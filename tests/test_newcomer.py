@@ -171,7 +171,8 @@ def test_builtin_examples_by_name_and_a_path_wins(tmp_path, monkeypatch, capsys)
     monkeypatch.chdir(tmp_path)
     assert main(["scenarios", "--json"]) == 0
     names = {e["name"]: e for e in json.loads(capsys.readouterr().out)["examples"]}
-    assert {"hiking", "medication", "breakfast", "hiking-sun-clouds", "hiking-dirty-dishes"} <= set(names)
+    assert {"hiking", "medication", "breakfast", "hiking-sun-clouds", "hiking-dirty-dishes", "errand", "two-hikers",
+            "breakfast-together"} <= set(names)
     assert names["breakfast"]["kind"] != "scenario" and names["hiking"]["kind"] == "scenario"
     for argv in (["opps", "medication", "--state", "breakfast"], ["crosscheck", "hiking-sun-clouds", "--engines",
                  "reference,vector"], ["export", "hiking", "-o", "h.json"], ["export-facts", "hiking", "-o", "h.lp"],
@@ -179,7 +180,7 @@ def test_builtin_examples_by_name_and_a_path_wins(tmp_path, monkeypatch, capsys)
         assert main(argv) == 0, argv
     capsys.readouterr()
     assert main(["opps", "nowhere"]) == 2
-    assert "nor a built-in example of that name (breakfast, hiking" in capsys.readouterr().err
+    assert "nor a built-in example of that name (breakfast, breakfast-together, errand, hiking" in capsys.readouterr().err
     mine = tmp_path / "hiking"  # a directory of that name here: the path wins
     mine.mkdir()
     assert main(["opps", "hiking", "--state", "s0"]) == 2

@@ -219,3 +219,67 @@ def test_ctrl_c_during_the_start_is_one_line(tmp_path, after):
     got, err, seconds, left = _signalled(tmp_path, ["prove", "--theorem", "equilibrium-monotone-in-K", "-K", "4"],
                                          signal.SIGINT, after)
     assert (got, err.strip(), seconds < PROMPT, left) == (130, "proactive: interrupted", True, [])
+
+
+_HALF_BUILT = """
+import importlib
+import sys
+
+from proactive_logic.cli import main as entry   # before the module of the same name rebinds cli.main
+
+command = importlib.import_module("proactive_logic.cli.main")
+
+
+class HalfBuilt:                     # like z3's Context when Ctrl-C lands inside its __init__
+    def __init__(self, cycle):
+        if cycle:
+            self.me = self           # collected only at the interpreter's end
+        raise KeyboardInterrupt
+
+    def __del__(self):
+        return self.owner
+
+
+CYCLE = sys.argv[2] == "cycle"
+
+
+def interrupted(args):
+    HalfBuilt(cycle=CYCLE)
+
+
+build = command.build_parser
+
+
+def build_parser():
+    parser = build()
+    parse = parser.parse_args
+
+    def parse_args(argv=None):
+        args = parse(argv)
+        args.func = interrupted
+        return args
+
+    parser.parse_args = parse_args
+    return parser
+
+
+command.build_parser = build_parser
+if sys.argv[1] == "before":          # an object that fails before any interrupt is still reported
+    try:
+        HalfBuilt(cycle=False)
+    except KeyboardInterrupt:
+        pass
+sys.argv[1:] = ["scenarios"]
+sys.exit(entry())
+"""
+
+
+@pytest.mark.parametrize("cycle", ["frame", "cycle"])
+def test_an_object_the_interrupt_left_half_built_is_let_go_quietly(cycle):
+    done = subprocess.run([sys.executable, "-c", _HALF_BUILT, "after", cycle], capture_output=True, text=True)
+    assert (done.returncode, done.stderr) == (130, "proactive: interrupted\n")
+
+
+def test_an_object_that_fails_before_any_interrupt_is_reported():
+    done = subprocess.run([sys.executable, "-c", _HALF_BUILT, "before", "frame"], capture_output=True, text=True)
+    assert done.returncode == 130 and "Exception ignored in" in done.stderr and "owner" in done.stderr

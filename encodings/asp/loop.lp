@@ -11,10 +11,11 @@
 %   ignorable(S)            the human may ignore what the robot enacts at S: S itself is an outcome too
 %   free(R,T)               T is a free-run successor of R
 %   holds(S,P)              atom P (a string) holds in S (only the formula's atoms are listed)
-%   intends(S,G)            Algorithm 1 recognizes goal G at S
+%   intends(S,G)            Algorithm 1 recognizes goal G at S (for some human)
+%   intends(S,H,G)          ... for human H (the one human of a scenario is "human")
 %   value(S,Q,V)            Q in {des, eq}: Des(S), Eq(S,K) is V / den (den: see below)
 %   the formula, one node per subformula F (integers), root(F):
-%     top(F) bottom(F) prop(F,P) event(F,A) intention(F,G) compare(F,Q,Op,C)
+%     top(F) bottom(F) prop(F,P) event(F,A) intention(F,G) intention(F,H,G) compare(F,Q,Op,C)
 %     neg(F,G) conj(F,G,H) disj(F,G,H) impl(F,G,H) next(F,G) eventually(F,G) always(F,G) until(F,G,H)
 %     with Op in {lt, le, gt, ge, eq, ne} and C an integer over den.
 % Constant: h, the horizon (positions 0..h).
@@ -49,6 +50,7 @@ v(F,I,t) :- top(F), pos(I,t).
 v(F,I,t) :- prop(F,P), at(I,S), holds(S,P), pos(I,t).
 v(F,I,t) :- event(F,A), at(I,S), chooses(S,A), pos(I,t).
 v(F,I,t) :- intention(F,G), at(I,S), intends(S,G), pos(I,t).
+v(F,I,t) :- intention(F,H,G), at(I,S), intends(S,H,G), pos(I,t).
 v(F,I,t) :- compare(F,Q,lt,C), at(I,S), value(S,Q,V), V <  C, pos(I,t).
 v(F,I,t) :- compare(F,Q,le,C), at(I,S), value(S,Q,V), V <= C, pos(I,t).
 v(F,I,t) :- compare(F,Q,gt,C), at(I,S), value(S,Q,V), V >  C, pos(I,t).

@@ -26,12 +26,34 @@ def _terminate(signum, frame) -> None:
     raise Terminated()
 
 
+_interrupted = False
+
+
+def note_interrupt() -> None:
+    """An interrupt was caught: from now on the objects it left half-built are
+    let go of quietly (see :func:`_quiet_after_interrupt`)."""
+    global _interrupted
+    _interrupted = True
+
+
+def _quiet_after_interrupt(unraisable, *, default=sys.unraisablehook) -> None:
+    """``sys.unraisablehook`` of the command's process.  A Ctrl-C that lands inside
+    a constructor (z3's ``Context.__init__``, say) leaves an object whose
+    ``__del__`` fails when it is collected, after the one line was printed; that
+    is the interrupt's doing, not news for the user.  Before any interrupt every
+    such error is reported as usual."""
+    if not _interrupted:
+        default(unraisable)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     try:
         if signal.getsignal(signal.SIGTERM) is signal.SIG_DFL:
             signal.signal(signal.SIGTERM, _terminate)
     except ValueError:          # not the main thread: leave signals to the caller
         pass
+    if argv is None:
+        sys.unraisablehook = _quiet_after_interrupt
     try:
         if argv is None:                # the process's own command line: it ends with the command
             from .. import interruptible
@@ -41,6 +63,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         code = run(argv)
     except KeyboardInterrupt as interrupt:      # only before the command's own handler is reached
+        note_interrupt()
         terminated = isinstance(interrupt, Terminated)
         print(f"proactive: {'terminated' if terminated else 'interrupted'}", file=sys.stderr)
         from ..errors import ExitCode
@@ -83,4 +106,4 @@ def __getattr__(name: str):
     raise AttributeError(name)
 
 
-__all__ = ["main", "EXAMPLES", "Terminated"]
+__all__ = ["main", "EXAMPLES", "Terminated", "note_interrupt"]

@@ -8,7 +8,7 @@ from fractions import Fraction
 from .. import __version__
 from ..model.conventions import MAX_LENGTH
 from ..pipeline.decision import MODES
-from ..vocabulary import AspEncoding, Checker, EngineName, PictureFormat, PolicyName, RecognitionMethod, words
+from ..vocabulary import AspEncoding, Checker, EngineName, Mode, PictureFormat, PolicyName, RecognitionMethod, words
 from . import check, commands
 from .options import (
     EXIT_CODES_HELP, Parser, bounded, conventions_option, engine_and_json, engine_options, json_option, lookahead_option,
@@ -48,7 +48,7 @@ def _run(sub) -> None:
     p = subcommand(sub, "run", "the pipeline at each state of an observed run (the paper's tables)",
                    "For each labelled state of an observed run: the opportunities inferred and the activity chosen.")
     scenario_argument(p)
-    p.add_argument("--mode", choices=MODES, help="which proactive system to run (default: all three)")
+    p.add_argument("--mode", choices=MODES, help="which proactive system to run (default: the paper's three, hirr, eqm and integrated; early is early integration, docs/early-integration.md)")
     p.add_argument("--run", metavar="LABEL", help="which observed run (default: the mode's run, else the first)")
     lookahead_option(p)
     engine_and_json(p)
@@ -93,9 +93,13 @@ def _crosscheck(sub) -> None:
     p.add_argument("--engines", metavar="LIST",
                    help=f"comma-separated, first is the baseline (default: reference,asp,smt; scenarios also "
                         f"asp-factored); from {words(EngineName)}")
+    p.add_argument("--mode", choices=(Mode.EQM, Mode.EARLY), default=Mode.EQM,
+                   help="eqm (default): the system itself; early: at each state, the intention-aware system of "
+                        "early integration (docs/early-integration.md; HIRR plans at each state)")
     lookahead_option(p)
     conventions_option(p)
     solver_timeout_option(p)
+    planner_options(p)
     json_option(p)
     p.set_defaults(func=commands.cmd_crosscheck)
 

@@ -94,7 +94,7 @@ def _check_one(loaded: Loaded, loops: Loops, args: argparse.Namespace) -> int:
     if args.json:
         print_json(verdict_json(system, verdict, loaded.source, start_name))
     else:
-        print(verdict_line(verdict, start_name))
+        print(verdict_line(verdict, start_name, loaded.scenario))
         if verdict.counterexample is not None:
             print(counterexample_table(system, verdict.counterexample))
     if args.trace_out and verdict.holds:
@@ -166,5 +166,14 @@ def _check_all(loaded: Loaded, loops: Loops, args: argparse.Namespace) -> int:
                                        "from K H: the start state, EqM's look-ahead K and the traces' length H; "
                                        "traces states: the traces and the distinct states checked; seconds: "
                                        "exploring the closed loop (the policy deciding, HIRR planning) + the "
-                                       "checker's search"),
+                                       "checker's search",
+                                       _plan_lookahead_legend(loaded, rows)),
                            "all as expected" if ok else "NOT ALL AS EXPECTED"], ok)
+
+
+def _plan_lookahead_legend(loaded: Loaded, rows: list[list[str]]) -> str:
+    """What K means in an early row when K follows the plan (``[eqm] lookahead = "plan"``)."""
+    if loaded.scenario is None or not loaded.scenario.plan_lookahead or not any(r[1] == "early" for r in rows):
+        return ""
+    return (f"early: K is the look-ahead where no intention is recognised; elsewhere the remaining plan's length, "
+            f"at most {loaded.scenario.max_lookahead}")

@@ -12,22 +12,23 @@ import sys
 import tempfile
 from pathlib import Path
 
-from ..engines.protocol import make_engine, prepare
+from ..engines.protocol import make_engine, prepare, supports
 from ..errors import ExitCode, InputError, one_line
 from ..hirr.files import recognize_files
 from ..io.explicit_json import dumps_explicit_system
 from ..io.files import check_writable, output_directory, write_atomically
 from ..io.resources import builtin_examples, builtin_scenario, encoding, resolve
-from ..pipeline.decision import MODES
+from ..pipeline.decision import PAPER_MODES, Pipeline
+from ..pipeline.early import lookahead_words
 from ..progress import Progress
 from ..report.recognition import recognition_lines
 from ..report.decisions import decision_table, evaluation_json, evaluation_table, reproduction_table, step_json
 from ..report.table import fill, render
 from ..scenario.loading import load, load_scenario
 from ..scenario.system import ScenarioSystem
-from ..verify.crosscheck import crosscheck
+from ..verify.crosscheck import crosscheck, crosscheck_early
 from ..verify.reproduce import TABLES, reproduce
-from ..vocabulary import CROSSCHECK_ENGINES, AspEncoding, EngineName, PictureFormat, count, words
+from ..vocabulary import CROSSCHECK_ENGINES, AspEncoding, EngineName, Mode, PictureFormat, count, words
 from .common import answer, hint_path, shown, conventions_of, engine_of, lookahead_of, pipeline_of, print_json, start_of, write_output
 
 
@@ -60,7 +61,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     assert scenario is not None
     lookahead = lookahead_of(loaded, args)
     pipeline = pipeline_of(loaded, args)
-    modes = [args.mode] if args.mode else list(MODES)
+    modes = [args.mode] if args.mode else list(PAPER_MODES)
     runs = [(mode, scenario.run(args.run, mode)) for mode in modes]
     decided = []
     with Progress(sum(len(run.states) for _, run in runs), "run") as progress:
@@ -79,7 +80,7 @@ def cmd_run(args: argparse.Namespace) -> int:
                 {"scenario": scenario.name, "mode": mode, "steps": [step_json(loaded.system, l, d) for l, d in steps]}
             )
         else:
-            print(fill(f"{scenario.name}: mode {mode}, run {run.label}, K = {lookahead}"))
+            print(fill(f"{scenario.name}: mode {mode}, run {run.label}, {lookahead_words(scenario, mode, lookahead)}"))
             print(decision_table(loaded, steps))
             print()
     if args.json:
@@ -124,14 +125,27 @@ def cmd_crosscheck(args: argparse.Namespace) -> int:
     if args.engines:
         names = [n.strip() for n in args.engines.split(",")]
     else:
-        names = [n for n in CROSSCHECK_ENGINES if loaded.scenario is not None or n is not EngineName.ASP_FACTORED]
-    engines = [make_engine(n, loaded.system, conventions_of(args), timeout=args.solver_timeout) for n in names]
+        names = [n for n in CROSSCHECK_ENGINES if supports(n, loaded.system) is None]
     states = loaded.all_states()
-    with Progress(len(states), "crosscheck") as progress:
-        report = crosscheck(loaded.system, engines, states, lookahead, progress)
+    early = args.mode == Mode.EARLY
+    if early:
+        if loaded.scenario is None:
+            raise InputError(loaded.source, "--mode", "the early mode needs a scenario directory (goals, PDDL)")
+        # Sigma_I is derived from the scenario: the factored encoding, which reads its rules, becomes the explicit one
+        names = list(dict.fromkeys(EngineName.ASP if n == EngineName.ASP_FACTORED else n for n in names))
+        with Progress(len(states), "crosscheck") as progress:
+            pipeline = Pipeline(loaded.scenario, loaded.system, None, args.planner, args.planner_timeout)
+            report = crosscheck_early(pipeline, names, states, lookahead, conventions_of(args),
+                                      args.solver_timeout, progress)
+    else:
+        engines = [make_engine(n, loaded.system, conventions_of(args), timeout=args.solver_timeout) for n in names]
+        with Progress(len(states), "crosscheck") as progress:
+            report = crosscheck(loaded.system, engines, states, lookahead, progress)
 
     def text() -> list[str]:
-        lines = [fill(f"{shown(args.system, loaded.source)}: K = {lookahead}, engines {', '.join(report.engines)}"),
+        where = (f"mode early (each state's intention-aware system, K {'following the plan' if loaded.scenario.plan_lookahead else lookahead})"
+                 if early else f"K = {lookahead}")
+        lines = [fill(f"{shown(args.system, loaded.source)}: {where}, engines {', '.join(report.engines)}"),
                  fill(f"{count(report.states, 'state')}, {count(report.quantities, 'quantity', 'quantities')} (every Opp_i(a, s, k), Eq and the choice), "
                  f"{count(report.values, 'value')} compared: {count(len(report.mismatches), 'mismatch', 'mismatches')}")]
         if report.mismatches:
@@ -173,7 +187,7 @@ def cmd_graph(args: argparse.Namespace) -> int:
                     pipeline.decide(loaded.state(label), run.mode, lookahead)
                     progress.advance()
         overlay = run_overlay(loaded, pipeline, run, lookahead)
-        overlay_title = f"observed run {run.label}" + (f", the robot's choices in mode {run.mode} (K = {lookahead})"
+        overlay_title = f"observed run {run.label}" + (f", the robot's choices in mode {run.mode} ({lookahead_words(loaded.scenario, run.mode, lookahead)})"
                                                        if run.mode else "")
         title = f"{name}: observed run {run.label}"
     elif args.trace:

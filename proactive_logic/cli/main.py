@@ -9,6 +9,7 @@ from typing import Sequence
 
 from ..errors import ExitCode, InputError, ModelError, ProactiveError, one_line
 from ..io.files import begin_command, end_command
+from . import note_interrupt
 from .arguments import build_parser
 
 FLAGS = {"state": "--state", "policy": "--policy", "lookahead": "--lookahead", "length": "--length",
@@ -50,6 +51,7 @@ def _main(argv: Sequence[str] | None) -> int:
         print(f"proactive: {one_line(str(_as_given(error)))}", file=sys.stderr)
         return int(error.exit_code)
     except KeyboardInterrupt as interrupt:
+        note_interrupt()
         if type(interrupt).__name__ == "Terminated":    # SIGTERM (proactive_logic.cli.Terminated)
             print("proactive: terminated", file=sys.stderr)
             return int(ExitCode.TERMINATED)

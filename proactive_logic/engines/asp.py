@@ -173,6 +173,8 @@ class AspEngine:
         encoding_name = AspEncoding(encoding_name)
         if encoding_name is AspEncoding.FACTORED and not isinstance(system, ScenarioSystem):
             raise SolverUnsupported("asp (factored)", "the factored encoding needs a scenario, not an explicit system")
+        if encoding_name is AspEncoding.FACTORED and system.scenario.desirability.fuse is not None:
+            raise SolverUnsupported("asp (factored)", "the factored encoding does not encode a Des fused from several humans'")
         self.system = system
         self.conventions = conventions
         self.encoding = encoding_name

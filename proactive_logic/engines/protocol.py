@@ -36,6 +36,8 @@ def supports(name: EngineName, system: DynamicSystem) -> str | None:
     """``None`` when engine ``name`` can evaluate ``system``, else why not."""
     if name is EngineName.ASP_FACTORED and not isinstance(system, ScenarioSystem):
         return "asp-factored needs a scenario directory, not an explicit system"
+    if name is EngineName.ASP_FACTORED and system.scenario.desirability.fuse is not None:
+        return "asp-factored does not encode a Des fused from several humans' (use asp, the explicit encoding)"
     return None
 
 
@@ -66,6 +68,17 @@ def make_engine(name: str, system: DynamicSystem, conventions: Conventions = DEF
     from .smt import SmtEngine
 
     return SmtEngine(system, conventions, timeout)
+
+
+def engine_like(engine: Engine, system: DynamicSystem) -> Engine:
+    """An engine of ``engine``'s kind, conventions and time limit for another
+    system (the early mode's ``Sigma_I``).  The factored ASP encoding reads a
+    scenario's rules, which a derived system does not have: it becomes the
+    explicit encoding."""
+    name = EngineName(engine.name)
+    if supports(name, system) is not None and name is EngineName.ASP_FACTORED:
+        name = EngineName.ASP
+    return make_engine(name, system, getattr(engine, "conventions", DEFAULT), getattr(engine, "timeout", None))
 
 
 def prepare(engine: Engine, states: list, lookahead: int) -> None:

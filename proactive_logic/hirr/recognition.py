@@ -34,7 +34,7 @@ from ..model.system import Atoms, Goal
 from .planner import Planner, PlanResult, PlanStatus
 from .posterior import cost_difference_recognition
 from ..model.atoms import split_atom
-from ..vocabulary import Source
+from ..vocabulary import COLLECTIVE, Source
 from ..scenario.pddl import PddlModel
 
 @dataclass(frozen=True)
@@ -120,23 +120,43 @@ class Proposal:
     communication: bool
     reaches_goal: bool
     result: Atoms
+    human: str | None = None
+    """Several humans: whose intention (a name, or ``ann+ben`` for a collective one)."""
 
     def activity(self) -> str:
-        words = _words(self.human_action)
+        members = () if self.human is None else tuple(self.human.split(COLLECTIVE))
+        words = _words(self.human_action, members)
+        if self.human is None:
+            if not self.communication:
+                return f"{words} now"
+            if self.reaches_goal:
+                return f"tell the human they are ready to {words} for {self.goal.replace('_', ' ')}"
+            return f"tell the human to {words}"
+        # several humans: whom it is for; the action's words without its human's name (ann_take -> take)
+        whom = _actor(self.human_action, members) or " and ".join(members)
         if not self.communication:
-            return f"{words} now"
+            return f"take over {whom}'s next step now: {words}"
         if self.reaches_goal:
-            return f"tell the human they are ready to {words} for {self.goal.replace('_', ' ')}"
-        return f"tell the human to {words}"
+            return f"tell {whom} they are ready to {words} for {self.goal.replace('_', ' ')}"
+        return f"tell {whom} to {words}"
 
 
-def _words(action: str) -> str:
+def _actor(action: str, members: tuple[str, ...]) -> str | None:
+    """The member whose name the action's schema starts with (``ann_take``: ann)."""
+    name = split_atom(action)[0]
+    return next((m for m in members if name.startswith(m + "_")), None)
+
+
+def _words(action: str, members: tuple[str, ...] = ()) -> str:
     name, args = split_atom(action)
+    actor = _actor(action, members)
+    if actor is not None:
+        name = name[len(actor) + 1:]
     return " ".join([name, *args]).replace("_", " ")
 
 
 def propose(pddl: PddlModel, robot_actions: tuple[str, ...], goals: tuple[Goal, ...], state: Atoms,
-            recognition: Recognition) -> Proposal | None:
+            recognition: Recognition, human: str | None = None) -> Proposal | None:
     if recognition.intention is None:
         return None
     action = recognition.next_action
@@ -152,7 +172,7 @@ def propose(pddl: PddlModel, robot_actions: tuple[str, ...], goals: tuple[Goal, 
     goal = next(g for g in goals if g.name == recognition.intention)
     communication = name not in robot_actions
     robot_action = f"tell({action})" if communication else action
-    return Proposal(goal.name, action, robot_action, communication, goal.satisfied(result), result)
+    return Proposal(goal.name, action, robot_action, communication, goal.satisfied(result), result, human)
 
 
 def hirr_opportunity(proposal: Proposal, state: Atoms, des_now: Fraction, des_result: Fraction,
@@ -160,4 +180,4 @@ def hirr_opportunity(proposal: Proposal, state: Atoms, des_now: Fraction, des_re
     """Algorithm 3: the proposal as ``Opp_0`` under the temporarily modified Des."""
     benefit = change.increase(des_result)
     degree = min(ONE - change.decrease(des_now), benefit)
-    return Opportunity(0, proposal.robot_action, state, 0, degree, benefit, source=Source.HIRR)
+    return Opportunity(0, proposal.robot_action, state, 0, degree, benefit, source=Source.HIRR, human=proposal.human)

@@ -58,8 +58,10 @@ def formula_facts(formula: Formula, den: int, matches) -> tuple[list[str], dict[
             lines.append(f"prop({i},{_s(f.name)}).")
         elif isinstance(f, Did):
             lines.extend(f"event({i},{_s(a)})." for a in sorted(matches(f)))
-        elif isinstance(f, Intends):
+        elif isinstance(f, Intends) and f.human is None:
             lines.append(f"intention({i},{_s(f.goal)}).")
+        elif isinstance(f, Intends):
+            lines.append(f"intention({i},{_s(f.human)},{_s(f.goal)}).")
         elif isinstance(f, Compare):
             lines.append(f"compare({i},{f.quantity},{_OPS[f.op]},{scale(f.value, den)}).")
         elif type(f) in unary:
@@ -90,8 +92,9 @@ def loop_facts(graph: LoopGraph, formula: Formula) -> tuple[str, list, int]:
         lines.append(f"state({i}).")
         obs = loop.observation(s)
         lines.extend(f"holds({i},{_s(a)})." for a in sorted(atoms & obs.atoms))
-        if turn.intention is not None:
-            lines.append(f"intends({i},{_s(turn.intention)}).")
+        goals = {g for _, g in turn.intentions} | ({turn.intention} if turn.intention is not None else set())
+        lines.extend(f"intends({i},{_s(g)})." for g in sorted(goals))
+        lines.extend(f"intends({i},{_s(h)},{_s(g)})." for h, g in sorted(turn.intentions))
         lines.append(f"value({i},des,{scale(obs.des, den)}). value({i},eq,{scale(obs.eq, den)}).")
         if turn.enacted is not None:
             a = _s(turn.enacted)

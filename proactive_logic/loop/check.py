@@ -119,10 +119,15 @@ def check_vocabulary(formula: Formula, loop: ClosedLoop, where: tuple[str | None
                 raise InputError(file, place, f"{at(f)}: did({f.action}): the robot has no action "
                                               f"{f.action!r} (expected one of {shown}, or one of their instances)")
         elif isinstance(f, Intends):
-            goals = [g.name for g in scenario.goals] if scenario is not None else []
+            humans = {h.name: h for h in scenario.humans} if scenario is not None else {}
+            if f.human is not None and f.human not in humans:
+                known = f"the humans: {', '.join(humans)}" if humans else "this system has no humans"
+                raise InputError(file, place, f"{at(f)}: {f}: unknown human {f.human!r} ({known})")
+            chosen = [humans[f.human]] if f.human is not None else list(humans.values())
+            goals = list(dict.fromkeys(g.name for h in chosen for g in h.goals))
             if f.goal not in goals:
                 expected = f"expected one of {', '.join(goals)}" if goals else "this system has no goals"
-                raise InputError(file, place, f"{at(f)}: intends({f.goal}): unknown goal ({expected})")
+                raise InputError(file, place, f"{at(f)}: {f}: unknown goal ({expected})")
 
 
 def atom_problem(atom: str, system) -> str | None:

@@ -7,7 +7,8 @@ all follow it.
 A step from a decision state ``s``
     1. The policy chooses.  ``none`` never acts; ``eqm`` takes Algorithm 2's
        choice at ``s`` with look-ahead K; ``hirr`` HIRR's proposal as Opp_0
-       (Algorithm 3); ``integrated`` the choice of Algorithm 4 from both pools.
+       (Algorithm 3); ``integrated`` the choice of Algorithm 4 from both pools;
+       ``early`` EqM's choice in the intention-aware system (its own K).
     2. The chosen opportunity is *enacted now* when the robot acts now
        (:attr:`Opportunity.acts_in` = 0: types 0, 5 and 6, and any type at
        k = 0); a type 1..4 opportunity with k > 0 is *deferred*: the robot
@@ -49,7 +50,8 @@ from ..errors import InputError, ModelError
 from ..ltlf.semantics import Observation
 from ..model.system import DynamicSystem, StateKey
 from ..model.atoms import names_action
-from ..vocabulary import PolicyName, RecognitionMethod, Source, words
+from ..scenario.spec import SINGLE_HUMAN
+from ..vocabulary import PolicyName, RecognitionMethod, words
 from ..pipeline.activity import activity, decision_activity
 from ..pipeline.decision import Pipeline
 
@@ -74,7 +76,7 @@ class Policy:
 
     @property
     def uses_hirr(self) -> bool:
-        return self.name in (PolicyName.HIRR, PolicyName.INTEGRATED)
+        return self.name in (PolicyName.HIRR, PolicyName.INTEGRATED, PolicyName.EARLY)
 
 
 @dataclass(frozen=True)
@@ -87,8 +89,10 @@ class Turn:
     results: frozenset                # what the enacted action leads to ({state} if nothing is enacted)
     ignorable: bool                   # the enacted action is a communication the human may ignore
     eq: Fraction                      # Eq(state, K)
-    intention: str | None
+    intention: str | None             # a single human's recognised goal
     activity: str                     # the choice in words ("warn the human of the weather now")
+    intentions: frozenset[tuple[str, str]] = frozenset()
+    """(human, goal) for each human with a recognised intention (the one human is ``human``)."""
 
     @property
     def outcomes(self) -> frozenset:
@@ -153,21 +157,26 @@ class ClosedLoop:
             chosen = evaluation.chosen
             if chosen is not None:
                 words = activity(system, chosen)
-        elif decision is not None:
+        intentions: dict[str, str | None] = {}
+        if decision is not None:
+            intentions = decision.intentions()
+        elif self.observe_intention:
+            assert self.pipeline is not None
+            intentions = self.pipeline.intentions(state)
+        intention = intentions.get(SINGLE_HUMAN)
+        pairs = frozenset((h, g) for h, g in intentions.items() if g is not None)
+        if policy.name != "eqm" and decision is not None:
             chosen = decision.chosen
-            intention = decision.recognition.intention if decision.recognition else None
             if chosen is not None:
                 words = decision_activity(system, decision, chosen)
-                if chosen.source == Source.HIRR:
-                    assert decision.proposal is not None
-                    communication = decision.proposal.communication
-                    hirr_result = decision.proposal.result
-        if intention is None and self.observe_intention and policy.name in ("none", "eqm"):
-            intention = self.pipeline.recognize(state)[0].intention  # type: ignore[union-attr]
+                proposal = decision.proposal_for(chosen)
+                if proposal is not None:
+                    communication = proposal.communication
+                    hirr_result = proposal.result
         if chosen is None or chosen.acts_in > 0:
             if chosen is not None:
                 words += " (deferred)"
-            return Turn(state, chosen, None, frozenset((state,)), False, evaluation.eq, intention, words)
+            return Turn(state, chosen, None, frozenset((state,)), False, evaluation.eq, intention, words, pairs)
         if hirr_result is not None:
             results = frozenset((hirr_result,))
             ignorable = communication and "tell" in self.ignorable
@@ -177,7 +186,7 @@ class ClosedLoop:
                 raise ModelError("closed loop", f"{chosen.action} was chosen at {system.label(state)} but is not applicable")
             results = found
             ignorable = any(names_action(listed, chosen.action) for listed in self.ignorable)
-        return Turn(state, chosen, chosen.action, results, ignorable, evaluation.eq, intention, words)
+        return Turn(state, chosen, chosen.action, results, ignorable, evaluation.eq, intention, words, pairs)
 
     # -- the world's turn and what a formula sees ----------------------------------------------
     def successors(self, state: StateKey) -> frozenset:
@@ -189,7 +198,8 @@ class ClosedLoop:
         if found is None:
             turn = self.turn(state)
             found = self._observations[state] = Observation(
-                frozenset(self.system.atoms(state)), turn.enacted, turn.intention, self.system.des(state), turn.eq)
+                frozenset(self.system.atoms(state)), turn.enacted, turn.intention, self.system.des(state), turn.eq,
+                turn.intentions)
         return found
 
     def order(self, states: Iterable[StateKey]) -> list:

@@ -91,5 +91,5 @@ def replay(loop: ClosedLoop, start: StateKey, length: int, trace: Trace, formula
     if holds(formula, observations):
         raise ReplayFailure(checker, "the formula holds on the replayed trace")
     ends_by = "end of the free-run" if not ref.successors(steps[-1].outcome) else "horizon"
-    intentions = ref.observe_intention or ref.policy.name in ("hirr", "integrated")
+    intentions = ref.observe_intention or ref.policy.uses_hirr
     return Counterexample(formula, tuple(steps), tuple(explain(formula, observations)), ends_by, intentions)

@@ -40,6 +40,8 @@ class Observation:
     intends: str | None
     des: Fraction
     eq: Fraction
+    intentions: frozenset[tuple[str, str]] = frozenset()
+    """(human, goal) for every human with a recognised intention (several humans)."""
 
 
 def proposition(f: Formula, o: Observation) -> bool:
@@ -50,7 +52,9 @@ def proposition(f: Formula, o: Observation) -> bool:
     if isinstance(f, Did):
         return f.matches(o.did)
     if isinstance(f, Intends):
-        return o.intends == f.goal
+        if f.human is not None:
+            return (f.human, f.goal) in o.intentions
+        return o.intends == f.goal or any(goal == f.goal for _, goal in o.intentions)
     if isinstance(f, Compare):
         return f.test(o.des if f.quantity == "des" else o.eq)
     raise TypeError(f"{f!r} is not a proposition")

@@ -14,7 +14,8 @@ Grammar, loosest binding first (``->`` is right-associative, ``U`` too)::
 An atom is a ground atom of the scenario (``outside(user)``,
 ``current_weather(hail)``, ``time(3)``), ``did(ACTION)`` (the robot enacted
 ACTION at this step; ``did(gather)`` matches every ``gather(...)``) or
-``intends(GOAL)`` (Algorithm 1 recognized GOAL at this step).  Numbers are
+``intends(GOAL)`` (Algorithm 1 recognized GOAL at this step; with several
+humans, for some human) and ``intends(HUMAN, GOAL)`` (for that human).  Numbers are
 exact: ``0.5``, ``1/3``.  Atoms start with a lower-case letter; the operators
 ``X F G U`` are upper-case, so they never clash.  The meaning of each operator
 on finite traces is in :mod:`proactive_logic.ltlf.semantics`.
@@ -94,12 +95,15 @@ class Did(Formula):
 
 @dataclass(frozen=True)
 class Intends(Formula):
+    """``intends(g)``: some human's recognised intention is g; ``intends(h, g)``: human h's is."""
+
     goal: str
     column: int = field(default=0, compare=False)
     line: int = field(default=1, compare=False)
+    human: str | None = None
 
     def __str__(self) -> str:
-        return f"intends({self.goal})"
+        return f"intends({self.goal})" if self.human is None else f"intends({self.human},{self.goal})"
 
 
 @dataclass(frozen=True)
@@ -270,9 +274,13 @@ class _Build(Transformer):
         name: Token = items[0]
         text = "".join(str(i) for i in items)
         inner = items[1][1:-1] if len(items) > 1 else None
+        if name == "intends" and inner is not None and _top_level(inner).count(",") == 1:
+            human, goal = (part.strip() for part in inner.split(","))
+            return Intends(goal, name.column, name.line, human)
         if name in ("did", "intends"):
             if inner is None or "," in _top_level(inner):
-                raise _Problem(name.column, f"{name}(...) takes one argument, got {text}", name.line)
+                takes = "one argument" if name == "did" else "a goal, or a human and a goal"
+                raise _Problem(name.column, f"{name}(...) takes {takes}, got {text}", name.line)
             return Did(inner, name.column, name.line) if name == "did" else Intends(inner, name.column, name.line)
         return Atom(text, name.column, name.line)
 

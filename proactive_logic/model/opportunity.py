@@ -34,6 +34,9 @@ class Opportunity:
     degree: Fraction
     benefit: Fraction
     source: Source = Source.EQM
+    human: str | None = None
+    """Several humans: whom a HIRR opportunity serves (a human's name, or
+    ``ann+ben`` for a collective intention); ``None`` otherwise."""
 
     @property
     def acts_in(self) -> int:
@@ -43,8 +46,9 @@ class Opportunity:
         return self.k if 1 <= self.kind <= 4 else 0
 
     def sort_key(self) -> tuple:
-        """Best first: degree, then type, benefit, k, action name (see conventions)."""
-        return (-self.degree, self.kind, -self.benefit, self.k, self.action, self.source)
+        """Best first: degree, then type, benefit, k, action name (see conventions),
+        then the source and whom it serves (several humans)."""
+        return (-self.degree, self.kind, -self.benefit, self.k, self.action, self.source, self.human or "")
 
 
 def best_first(pool: Iterable[Opportunity]) -> list[Opportunity]:

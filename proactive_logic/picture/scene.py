@@ -210,8 +210,8 @@ def run_overlay(loaded, pipeline, run, lookahead: int) -> list[OverlayStep]:
             if chosen is not None:
                 label = decision_activity(system, decision, chosen)
                 if chosen.acts_in == 0:
-                    results = ({decision.proposal.result} if chosen.source == "hirr" and decision.proposal
-                               else system.results(chosen.action, s) or ())
+                    proposal = decision.proposal_for(chosen)
+                    results = {proposal.result} if proposal is not None else system.results(chosen.action, s) or ()
                     if last:
                         outcome = min(results, key=lambda x: sorted(system.atoms(x)), default=s)
                     elif results - {s}:
@@ -232,8 +232,9 @@ def _ignorable(loaded, decision, chosen) -> bool:
     from ..model.atoms import names_action
 
     listed = loaded.scenario.ignorable if loaded.scenario is not None else ()
-    if chosen.source == "hirr" and decision.proposal is not None:
-        return bool(decision.proposal.communication) and "tell" in listed
+    proposal = decision.proposal_for(chosen)
+    if proposal is not None:
+        return bool(proposal.communication) and "tell" in listed
     return any(names_action(name, chosen.action) for name in listed)
 
 

@@ -16,13 +16,18 @@ from ..model.opportunity import Opportunity
 from ..model.system import DynamicSystem
 from ..scenario.spec import fill
 from ..scenario.system import ScenarioSystem
-from ..vocabulary import Source
+from ..vocabulary import COLLECTIVE
 from .decision import Decision
 
 
 def decision_activity(system: DynamicSystem, decision: Decision, o: Opportunity) -> str:
-    if o.source == Source.HIRR and decision.proposal is not None:
-        return decision.proposal.activity()
+    proposal = decision.proposal_for(o)
+    if proposal is not None and o.acts_in == 0:
+        return proposal.activity()
+    if proposal is not None:            # the early mode's help with a later step of the plan
+        whom = "" if o.human is None else " for " + " and ".join(o.human.split(COLLECTIVE))
+        steps = f"{o.k} step" + ("s" if o.k != 1 else "")
+        return f"help with the next step of {proposal.goal.replace('_', ' ')}{whom} in {steps}"
     return activity(system, o)
 
 

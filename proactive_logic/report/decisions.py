@@ -10,7 +10,8 @@ from ..scenario.loading import Loaded
 from ..model.system import DynamicSystem
 from ..pipeline.activity import activity, decision_activity, grouped_lines
 from ..verify.reproduce import Cell
-from ..vocabulary import NO_INTENTION
+from ..scenario.spec import SINGLE_HUMAN
+from ..vocabulary import COLLECTIVE, NO_INTENTION
 from .table import render, with_legend
 
 OPP_LEGEND = ("Opp_{3,4}(a, s, k) = d: opportunity types 3 and 4 of the robot's action a at this state s, "
@@ -42,6 +43,8 @@ def _legend(system: DynamicSystem, states, rows: list[list[str]], intention: boo
 
 def opportunity_json(o: Opportunity, with_source: bool = False) -> dict:
     body = {"type": o.kind, "action": o.action, "k": o.k, "degree": format_degree(o.degree)}
+    if o.human is not None:         # several humans: whom a HIRR opportunity serves
+        body["human"] = o.human
     return {"source": o.source, **body} if with_source else body
 
 
@@ -58,10 +61,44 @@ def evaluation_json(system: DynamicSystem, ev: Evaluation, engine: str) -> dict:
 
 
 def intention_json(decision: Decision) -> dict | None:
-    rec = decision.recognition
+    return _recognition_json(decision.recognition)
+
+
+def _recognition_json(rec) -> dict | None:
     if rec is None or rec.intention is None:
         return None
     return {"goal": rec.intention, "plan": list(rec.plan), "plan_lengths": rec.plan_lengths}
+
+
+def intentions_json(decision: Decision) -> dict[str, dict | None]:
+    """Several humans: each human's intention; a collective one is each member's,
+    with ``"collective"``, the members."""
+    out: dict[str, dict | None] = {}
+    for party, rec in decision.recognitions.items():
+        members = party.split(COLLECTIVE) if party else [SINGLE_HUMAN]
+        body = _recognition_json(rec)
+        if body is not None and len(members) > 1:
+            body["collective"] = members
+        for member in members:
+            out[member] = body
+    return out
+
+
+def hirr_lines(system: DynamicSystem, opportunities: tuple[Opportunity, ...]) -> list[str]:
+    """The HIRR opportunities as the tables write them, each naming whom it serves (several humans)."""
+    lines = []
+    for human in dict.fromkeys(o.human for o in opportunities):
+        mine = tuple(o for o in opportunities if o.human == human)
+        suffix = "" if human is None else f" [{' and '.join(human.split(COLLECTIVE))}]"
+        lines.extend(line + suffix for line in grouped_lines(system, mine))
+    return lines
+
+
+def _intention_cell(d: Decision) -> str:
+    if d.recognition is not None or not d.recognitions:
+        rec = d.recognition
+        return rec.intention if rec and rec.intention else NO_INTENTION
+    return "\n".join(f"{h}: {g or NO_INTENTION}" for h, g in d.intentions().items())
 
 
 def step_json(system: DynamicSystem, label: str, decision: Decision) -> dict:
@@ -73,7 +110,9 @@ def step_json(system: DynamicSystem, label: str, decision: Decision) -> dict:
         "atoms": sorted(system.atoms(decision.state)),
         "des": format_degree(system.des(decision.state)),
         "eq": format_degree(decision.eq),
-        "intention": intention_json(decision),
+        **({"intentions": intentions_json(decision)} if decision.recognition is None and decision.recognitions
+           else {"intention": intention_json(decision)}),
+        **({"lookahead": decision.lookahead} if decision.mode == "early" else {}),
         "opportunities": [opportunity_json(o, True) for o in decision.opportunities],
         "chosen": chosen,
     }
@@ -87,6 +126,9 @@ def decision_table(loaded: Loaded, decisions: list[tuple[str, Decision]]) -> str
     headers = ["state", "Des"]
     if mode != "hirr":
         headers.append("Eq")
+    varying = mode == "early" and len({d.lookahead for _, d in decisions}) > 1
+    if varying:
+        headers.append("K")
     if mode != "eqm":
         headers += ["intention", "HIRR"]
     if mode != "hirr":
@@ -97,11 +139,12 @@ def decision_table(loaded: Loaded, decisions: list[tuple[str, Decision]]) -> str
         row = [label, format_decimal(system.des(d.state))]
         if mode != "hirr":
             row.append(format_decimal(d.eq))
+        if varying:
+            row.append(str(d.lookahead))
         if mode != "eqm":
-            rec = d.recognition
-            row.append(rec.intention if rec and rec.intention else NO_INTENTION)
-            hirr = [o for o in d.opportunities if o.source == "hirr"]
-            row.append("\n".join(f"Opp_0({o.action}, s, 0) = {format_decimal(o.degree)}" for o in hirr) or "-")
+            row.append(_intention_cell(d))
+            hirr = tuple(o for o in d.opportunities if o.source == "hirr")
+            row.append("\n".join(hirr_lines(system, hirr)) or "-")
         if mode != "hirr":
             eqm = tuple(o for o in d.opportunities if o.source == "eqm")
             row.append("\n".join(grouped_lines(system, eqm)) or "-")

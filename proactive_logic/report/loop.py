@@ -6,6 +6,8 @@ The JSON of a counterexample is the trace file (``--trace-out``), format
 
 from __future__ import annotations
 
+from ..pipeline.early import lookahead_words
+
 from ..model.opportunity import Opportunity
 from ..exact import format_decimal, format_degree
 from ..model.system import DynamicSystem
@@ -38,9 +40,9 @@ def scope(v: Verdict) -> str:
             f"checked by {checker} in {v.search_seconds:.2f} s")
 
 
-def verdict_line(v: Verdict, start: str) -> str:
+def verdict_line(v: Verdict, start: str, scenario=None) -> str:
     head = f"{v.word}: {v.formula}"
-    where = f"policy {v.policy}, K = {v.lookahead}, from {start}"
+    where = f"policy {v.policy}, {lookahead_words(scenario, v.policy, v.lookahead)}, from {start}"
     tail = "" if v.holds else "\n  the counterexample below has been replayed by the reference simulator"
     return fill(f"{head}\n  {where}: {scope(v)}{tail}")
 
@@ -86,7 +88,8 @@ def counterexample_table(system: DynamicSystem, cx: Counterexample) -> str:
                "\n".join(diff(step.added, step.removed)) or ("(start)" if step.position == 0 else "-"),
                format_decimal(obs.des), format_decimal(obs.eq)]
         if cx.intentions:
-            row.append(obs.intends or NO_INTENTION)
+            several = sorted(obs.intentions) if obs.intends is None and obs.intentions else None
+            row.append("\n".join(f"{h}: {g}" for h, g in several) if several else obs.intends or NO_INTENTION)
         rows.append(row + ["\n".join(robot), "\n".join(reasons.get(step.position, []))])
     headers = ["step", "state", "free-run changed", "Des", "Eq"] + (["intention"] if cx.intentions else []) + \
               ["robot: choice, why, effect", "formula"]
@@ -123,6 +126,7 @@ def trace_json(system: DynamicSystem, v: Verdict, source: str, start: str) -> di
             "des": format_degree(obs.des),
             "eq": format_degree(obs.eq),
             "intends": obs.intends,
+            **({"intentions": {h: g for h, g in sorted(obs.intentions)}} if obs.intends is None and obs.intentions else {}),
             "chosen": opportunity_json(step.turn.chosen),
             "activity": step.turn.activity,
             "enacted": step.turn.enacted,

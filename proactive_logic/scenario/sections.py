@@ -11,15 +11,17 @@ from typing import Any
 from ..io.files import as_written, old_spelling
 from ..model.atoms import Condition, Effect, Pattern, parse_literal, split_atom
 from ..model.conventions import MAX_LOOKAHEAD
+from fractions import Fraction
 from ..model.des_change import DesChange
 from ..errors import ModelError
-from ..model.system import Atoms, Goal, Literal
+from ..model.system import Atoms
 from ..vocabulary import Mode, RecognitionMethod, words
 from .pddl import PddlModel
+from .agents import read_agents, read_collaboration, read_eqm, read_human_steps, read_humans
 from .reader import Reader
 from .spec import (
     placeholders,
-    COMBINE_MODES, FORMAT, Clock, Desirability, DesRule, FreeRunRule, ObservedRun, Scenario, SchemeSpec
+    COMBINE_MODES, FORMAT, FUSE_MODES, Clock, Desirability, DesRule, FreeRunRule, ObservedRun, Scenario, SchemeSpec
 )
 
 
@@ -71,7 +73,7 @@ def build(data: dict, file: Path) -> Scenario:
         old_spelling(data, "lookahead", "", r.fail),
         "",
         {"format", "name", "domain", "problem", "lookahead", "agents", "clock", "free_run", "desirability",
-         "schemes", "goals", "states", "runs", "hirr", "loop", "extends"},
+         "schemes", "goals", "states", "runs", "hirr", "loop", "eqm", "extends"},
         REQUIRED,
     )
     if top["format"] != FORMAT:
@@ -80,11 +82,15 @@ def build(data: dict, file: Path) -> Scenario:
     # _load_toml has made both paths relative to the file that names them
     pddl = _pddl(r, top, file)
     lookahead = r.integer(top["lookahead"], lookahead_key, minimum=0, maximum=MAX_LOOKAHEAD)
-    human, robot = _agents(r, top, pddl)
+    actions, robot = read_agents(r, top, pddl)
+    human = tuple(dict.fromkeys(a for acts in actions.values() for a in acts))
+    collaboration = read_collaboration(r, top, actions)
+    plan_lookahead, max_lookahead = read_eqm(r, top, lookahead)
     clock = _clock(r, top, pddl)
     atoms = _Atoms(r, pddl, clock)
     schemes = _schemes(r, top, pddl, robot, atoms)
-    desirability = _desirability(r, top, atoms)
+    desirability = _desirability(r, top, atoms, tuple(actions) if len(actions) > 1 else ())
+    humans = read_humans(r, top, atoms, actions, collaboration)
     states, initial = _states(r, top, pddl, clock, atoms)
     for name in desirability.table:
         if name not in states:
@@ -98,16 +104,21 @@ def build(data: dict, file: Path) -> Scenario:
         human_actions=human,
         robot_actions=robot,
         clock=clock,
-        free_run=_free_run(r, top, clock, atoms),
+        free_run=_free_run(r, top, clock, atoms, pddl, human),
         desirability=desirability,
         schemes=schemes,
-        goals=_goals(r, top, atoms),
+        goals=tuple(dict.fromkeys(g for h in humans for g in h.goals)),
         states=states,
         runs=_runs(r, top, states),
         des_change=_des_change(r, top),
         recognition=_recognition(r, top),
         ignorable=_ignorable(r, top, schemes),
         initial=initial,
+        humans=humans,
+        collaboration=collaboration,
+        plan_lookahead=plan_lookahead,
+        max_lookahead=max_lookahead if max_lookahead is not None or not plan_lookahead else
+        (clock.end - clock.start if clock is not None else lookahead),
     )
 
 
@@ -120,17 +131,6 @@ def _pddl(r: Reader, top: dict, file: Path) -> PddlModel:
             raise r.fail(key, f"{path}: no such file (a path in a scenario file is relative to the directory "
                               f"of the file that names it)")
     return PddlModel.load(paths["domain"], paths["problem"])
-
-
-def _agents(r: Reader, top: dict, pddl: PddlModel) -> tuple[tuple[str, ...], tuple[str, ...]]:
-    agents = r.table(top["agents"], "agents", {"human", "robot"}, {"human", "robot"})
-    human = tuple(r.strings(agents["human"], "agents.human"))
-    robot = tuple(r.strings(agents["robot"], "agents.robot"))
-    for who, names in (("human", human), ("robot", robot)):
-        for i, name in enumerate(names):
-            if name not in pddl.actions:
-                raise r.fail(f"agents.{who}[{i}]", f"unknown PDDL action {name!r} (the domain has {', '.join(sorted(pddl.actions))})")
-    return human, robot
 
 
 def _clock(r: Reader, top: dict, pddl: PddlModel) -> Clock | None:
@@ -157,11 +157,12 @@ def _rule_place(section: str, i: int, raw) -> str:
     return f"{section}[{i}]"
 
 
-def _free_run(r: Reader, top: dict, clock: Clock | None, atoms: _Atoms) -> tuple[FreeRunRule, ...]:
+def _free_run(r: Reader, top: dict, clock: Clock | None, atoms: _Atoms, pddl: PddlModel,
+              human: tuple[str, ...]) -> tuple[FreeRunRule, ...]:
     rules = []
     for i, raw in enumerate(r.tables(top.get("free_run", []), "free_run")):
         place = _rule_place("free_run", i, raw)
-        rule = r.table(raw, place, {"name", "at", "if", "then"}, {"then"})
+        rule = r.table(raw, place, {"name", "at", "if", "then", "human"}, {"then"})
         name = r.string(rule.get("name", f"rule{i}"), f"{place}.name")
         at = None
         if "at" in rule:
@@ -177,12 +178,15 @@ def _free_run(r: Reader, top: dict, clock: Clock | None, atoms: _Atoms) -> tuple
         if not isinstance(branches, list) or not branches or not all(isinstance(b, list) for b in branches):
             raise r.fail(f"{place}.then", "expected a non-empty list of branches, each a list of literals")
         effects = tuple(atoms.effect(b, f"{place}.then[{j}]", cond.variables) for j, b in enumerate(branches))
-        rules.append(FreeRunRule(name, at, cond, effects))
+        steps = read_human_steps(r, rule, place, len(effects), cond.variables, pddl, human) if "human" in rule else None
+        rules.append(FreeRunRule(name, at, cond, effects, steps))
     return tuple(rules)
 
 
-def _desirability(r: Reader, top: dict, atoms: _Atoms) -> Desirability:
-    des = r.table(top["desirability"], "desirability", {"combine", "default", "rule", "table"})
+def _desirability(r: Reader, top: dict, atoms: _Atoms, humans: tuple[str, ...]) -> Desirability:
+    """Des: the rules, combined; with several humans a rule may be one human's
+    (``human = "NAME"``) and ``fuse`` says how the humans' Des are fused."""
+    des = r.table(top["desirability"], "desirability", {"combine", "default", "rule", "table", "fuse", "weights"})
     combine = r.string(des.get("combine", "min"), "desirability.combine")
     if combine not in COMBINE_MODES:
         raise r.fail("desirability.combine", f"expected one of {', '.join(COMBINE_MODES)}, got {combine!r}")
@@ -190,17 +194,53 @@ def _desirability(r: Reader, top: dict, atoms: _Atoms) -> Desirability:
     des_rules = []
     for i, raw in enumerate(r.tables(des.get("rule", []), "desirability.rule")):
         place = _rule_place("desirability.rule", i, raw)
-        rule = r.table(raw, place, {"name", "if", "des"}, {"if", "des"})
+        rule = r.table(raw, place, {"name", "if", "des", "human"}, {"if", "des"})
+        whose = None
+        if "human" in rule:
+            whose = r.string(rule["human"], f"{place}.human")
+            if whose not in humans:
+                raise r.fail(f"{place}.human", f"unknown human {whose!r} (the humans: {', '.join(humans)})" if humans
+                             else "a rule is one human's only with several humans ([agents.humans])")
         des_rules.append(
             DesRule(
                 r.string(rule.get("name", f"rule{i}"), f"{place}.name"),
                 atoms.condition(rule["if"], f"{place}.if"),
                 r.degree(rule["des"], f"{place}.des"),
+                whose,
             )
         )
     raw_table = r.table(des.get("table", {}), "desirability.table", set(des.get("table", {})))
     table = {name: r.degree(v, f"desirability.table.{name}") for name, v in raw_table.items()}
-    return Desirability(combine, default, tuple(des_rules), table)
+    fuse, weights = _fuse(r, des, humans, any(rule.human for rule in des_rules))
+    return Desirability(combine, default, tuple(des_rules), table, fuse, weights, humans if fuse else ())
+
+
+def _fuse(r: Reader, des: dict, humans: tuple[str, ...], per_human: bool) -> tuple[str | None, dict[str, Fraction]]:
+    """``fuse`` (``min``, ``mean``, ``weighted``) and, for ``weighted``, exact
+    ``weights`` per human that sum to 1."""
+    if "fuse" not in des:
+        if per_human:
+            raise r.fail("desirability.fuse", f"rules of single humans need fuse = one of {', '.join(FUSE_MODES)}")
+        if "weights" in des:
+            raise r.fail("desirability.weights", 'weights need fuse = "weighted"')
+        return None, {}
+    if not humans:
+        raise r.fail("desirability.fuse", "fusing Des needs several humans ([agents.humans])")
+    fuse = r.string(des["fuse"], "desirability.fuse")
+    if fuse not in FUSE_MODES:
+        raise r.fail("desirability.fuse", f"expected one of {', '.join(FUSE_MODES)}, got {fuse!r}")
+    if fuse != "weighted":
+        if "weights" in des:
+            raise r.fail("desirability.weights", f'weights need fuse = "weighted", not {fuse!r}')
+        return fuse, {}
+    raw = r.table(des.get("weights"), "desirability.weights", set(humans), set(humans)) if "weights" in des else None
+    if raw is None:
+        raise r.fail("desirability.weights", "fuse = \"weighted\" needs a weight per human, e.g. weights = { "
+                     + ", ".join(f'{h} = "1/{len(humans)}"' for h in humans) + " }")
+    weights = {h: r.degree(raw[h], f"desirability.weights.{h}") for h in humans}
+    if sum(weights.values()) != 1:
+        raise r.fail("desirability.weights", f"the weights must sum to 1, they sum to {sum(weights.values())}")
+    return fuse, weights
 
 
 def _schemes(r: Reader, top: dict, pddl: PddlModel, robot: tuple[str, ...], atoms: _Atoms) -> tuple[SchemeSpec, ...]:
@@ -232,23 +272,6 @@ def _schemes(r: Reader, top: dict, pddl: PddlModel, robot: tuple[str, ...], atom
     if not schemes:
         raise r.fail("schemes", "there must be at least one action scheme")
     return tuple(schemes)
-
-
-def _goals(r: Reader, top: dict, atoms: _Atoms) -> tuple[Goal, ...]:
-    goals = []
-    for name, raw in r.table(top.get("goals", {}), "goals", None).items():
-        place = f"goals.{name}"
-        literals = []
-        for i, text in enumerate(r.strings(raw, place)):
-            lit = parse_literal(text, f"{place}[{i}]")
-            if lit.pattern.variables:
-                raise r.fail(f"{place}[{i}]", "goal literals must be ground")
-            atoms.check_atom(lit.pattern, f"{place}[{i}]", False)
-            literals.append(Literal(str(lit.pattern), lit.positive))
-        if not literals:
-            raise r.fail(place, "a goal needs at least one literal")
-        goals.append(Goal(name, tuple(literals)))
-    return tuple(goals)
 
 
 def _states(r: Reader, top: dict, pddl: PddlModel, clock: Clock | None, atom_check: _Atoms) -> tuple[dict[str, Atoms], str | None]:
@@ -337,7 +360,7 @@ def _runs(r: Reader, top: dict, states: dict[str, Atoms]) -> tuple[ObservedRun, 
 def _des_change(r: Reader, top: dict) -> DesChange:
     des_change = DesChange()
     if "hirr" in top:
-        h = r.table(top["hirr"], "hirr", {"des_change", "effect", "method"})
+        h = r.table(top["hirr"], "hirr", {"des_change", "effect", "method", "collaboration"})
         try:
             des_change = DesChange(
                 r.string(h.get("des_change", "clamp"), "hirr.des_change"), r.degree(h.get("effect", "1/2"), "hirr.effect")

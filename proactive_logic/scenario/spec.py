@@ -10,7 +10,7 @@ the first problem as one :class:`~proactive_logic.errors.InputError`.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
 from typing import Mapping
@@ -18,13 +18,16 @@ from typing import Mapping
 from ..model.des_change import DesChange
 from ..errors import InputError, ModelError
 from ..model.system import Atoms, Goal
-from ..model.atoms import Condition, Effect, ground_text, split_atom
+from ..model.atoms import Condition, Effect, Pattern, ground_text, split_atom
 from ..vocabulary import RecognitionMethod
 from .pddl import PddlModel
 
 FORMAT = "proactive-logic/scenario@1"
 SCENARIO_FILE = "scenario.toml"
 COMBINE_MODES = ("first", "min", "product")
+FUSE_MODES = ("min", "mean", "weighted")
+SINGLE_HUMAN = "human"
+"""The name of the one human of a scenario that declares ``[agents] human = [...]``."""
 MERGED_BY_NAME = {"free_run": "name", "runs": "label"}
 
 
@@ -56,12 +59,19 @@ class Clock:
 
 @dataclass(frozen=True)
 class FreeRunRule:
-    """``if`` condition holds (at one of the times ``at``): one of the ``then`` branches happens."""
+    """``if`` condition holds (at one of the times ``at``): one of the ``then`` branches happens.
+
+    ``human`` marks a rule as the human's step (early integration,
+    ``docs/early-integration.md``): one entry per branch, the human action the
+    branch stands for (a pattern over the rule's variables) or ``None`` when
+    the human does none of its actions in that branch.  ``None`` for a rule
+    that is not the human's (the weather, a clock)."""
 
     name: str
     at: frozenset[int] | None
     condition: Condition
     branches: tuple[Effect, ...]
+    human: tuple[Pattern | None, ...] | None = None
 
 
 @dataclass(frozen=True)
@@ -69,6 +79,8 @@ class DesRule:
     name: str
     condition: Condition
     value: Fraction
+    human: str | None = None
+    """With several humans: the one human whose Des the rule is part of (``None``: everyone's)."""
 
 
 @dataclass(frozen=True)
@@ -81,6 +93,12 @@ class Desirability:
     default: Fraction
     rules: tuple[DesRule, ...]
     table: Mapping[str, Fraction]
+    fuse: str | None = None
+    """Several humans: Des is the ``min``, ``mean`` or ``weighted`` sum of each
+    human's Des (the shared rules and theirs, combined as above)."""
+    weights: Mapping[str, Fraction] = field(default_factory=dict)
+    humans: tuple[str, ...] = ()
+    """The humans whose Des are fused (with ``fuse``)."""
 
 
 _PLACEHOLDER = re.compile(r"\{\{|\}\}|\{([A-Za-z_][A-Za-z0-9_\-]*)\}|[{}]")
@@ -109,6 +127,16 @@ def fill(text: str, values: dict[str, str]) -> str:
             return token[0]
         return values.get(match.group(1), token) if match.group(1) is not None else token
     return _PLACEHOLDER.sub(replace, text)
+
+
+@dataclass(frozen=True)
+class Human:
+    """One human of a scenario: the PDDL actions they may do and their goals G_H
+    (with ``[hirr] collaboration``, every human has the collective goals)."""
+
+    name: str
+    actions: tuple[str, ...]
+    goals: tuple[Goal, ...]
 
 
 @dataclass(frozen=True)
@@ -152,6 +180,20 @@ class Scenario:
     recognition: RecognitionMethod = RecognitionMethod.SHORTEST_PLAN
     initial: str | None = None
     """The name of the state given as ``init = true`` (the PDDL problem's initial state)."""
+    plan_lookahead: bool = False
+    """``[eqm] lookahead = "plan"``: in the early mode K is the remaining plan's
+    length, at most :attr:`max_lookahead` (``docs/early-integration.md``)."""
+    max_lookahead: int | None = None
+    """``[eqm] max_lookahead``: the bound on a plan's look-ahead."""
+    humans: tuple[Human, ...] = ()
+    """Every human, each with their actions and goals (one, named ``human``, unless
+    ``[agents.humans]`` names several)."""
+    collaboration: bool = False
+    """``[hirr] collaboration``: the humans pursue one collective intention."""
+
+    @property
+    def several_humans(self) -> bool:
+        return len(self.humans) > 1
     """Communications the human may ignore in the closed loop: scheme names, and
     ``tell`` for HIRR's messages (see :mod:`proactive_logic.loop.closed_loop`)."""
 

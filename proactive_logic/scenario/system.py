@@ -16,6 +16,8 @@ Action scheme ``a(args)`` in ``s``
 Des(s)
     The table value of a named state, else the rules combined as the
     scenario says (``first``, ``min`` or ``product``), else the default.
+    With several humans and ``fuse``: each human's Des is the shared rules
+    and theirs, combined so; Des is their ``min``, ``mean`` or ``weighted`` sum.
 """
 
 from __future__ import annotations
@@ -46,6 +48,13 @@ class GroundScheme:
         if self.outcomes is None:
             return frozenset((self.pddl.apply(atoms),))
         return frozenset((atoms - delete) | add for add, delete in self.outcomes)
+
+
+def _branches(rule, binding) -> list[tuple[frozenset[str], frozenset[str], frozenset[str]]]:
+    """A firing rule's branches under ``binding``: (adds, deletes, the human action it stands for, if any)."""
+    steps = rule.human or (None,) * len(rule.branches)
+    return [(*effect.ground(binding), frozenset(() if step is None else (step.ground(binding),)))
+            for effect, step in zip(rule.branches, steps)]
 
 
 class Projection:
@@ -104,14 +113,13 @@ class ScenarioSystem:
         self._schemes = dict(sorted(schemes.items()))
         self._actions = tuple(self._schemes)
         # a rule without variables has the same ground branches wherever it fires
-        self._ground_branches = {
-            i: [effect.ground({}) for effect in rule.branches]
-            for i, rule in enumerate(scenario.free_run) if not rule.condition.variables}
+        self._ground_branches = {i: _branches(rule, {}) for i, rule in enumerate(scenario.free_run)
+                                 if not rule.condition.variables}
         d = scenario.desirability
         self._des_view = None if d.table else Projection([r.condition for r in d.rules])
         self._des_by_view: dict[frozenset[str], Fraction] = {}
         self._rule_view = Projection([r.condition for r in scenario.free_run])
-        self._choices: dict[tuple, list[tuple[frozenset[str], frozenset[str]]] | None] = {}
+        self._choices: dict[tuple, list[tuple[frozenset[str], frozenset[str], frozenset[str]]] | None] = {}
         read = [g.pddl.mentions for g in self._schemes.values()]
         self._eqm_view = None
         if self._des_view is not None and all(m is not None for m in read):
@@ -134,29 +142,35 @@ class ScenarioSystem:
         return found
 
     def _free_run_step(self, state: Atoms) -> frozenset[Atoms]:
+        return frozenset(successor for successor, _ in self.labelled_successors(state))
+
+    def labelled_successors(self, state: Atoms) -> tuple[tuple[Atoms, frozenset[str]], ...]:
+        """Each free-run choice at ``state``: its successor and the human actions
+        its branches stand for (the rules' ``human`` marks, ground), in a fixed
+        order.  Two choices may lead to the same successor."""
         clock = self.scenario.clock
         time = None
         if clock is not None:
             time = clock.time_of(state)
             if time >= clock.end:
-                return frozenset()
+                return ()
         key = (time, self._rule_view(state))
         choices = self._choices.get(key, ())
         if choices == ():
             choices = self._choices[key] = self._free_run_choices(state, time)
         if choices is None:
-            return frozenset()
+            return ()
         if clock is None:
-            return frozenset((state - deletes) | adds for adds, deletes in choices)
+            return tuple(((state - deletes) | adds, steps) for adds, deletes, steps in choices)
         # the clock atom is neither added nor deleted by a rule (the scenario reader checks it)
         base, tick = state - {clock.atom_at(time)}, frozenset((clock.atom_at(time + 1),))
-        return frozenset((base - deletes) | adds | tick for adds, deletes in choices)
+        return tuple(((base - deletes) | adds | tick, steps) for adds, deletes, steps in choices)
 
-    def _free_run_choices(self, state: Atoms, time: int | None) -> list[tuple[frozenset[str], frozenset[str]]] | None:
-        """Each way to pick one branch of every firing rule, as (adds, deletes);
-        ``None`` when nothing fires and there is no clock (a dead end).  A
-        function of the time and of what the rules' conditions read."""
-        firings: list[list[tuple[frozenset[str], frozenset[str]]]] = []
+    def _free_run_choices(self, state: Atoms, time: int | None) -> list[tuple[frozenset[str], frozenset[str], frozenset[str]]] | None:
+        """Each way to pick one branch of every firing rule, as (adds, deletes,
+        human actions); ``None`` when nothing fires and there is no clock (a dead
+        end).  A function of the time and of what the rules' conditions read."""
+        firings: list[list[tuple[frozenset[str], frozenset[str], frozenset[str]]]] = []
         ground_branches = self._ground_branches
         for i, rule in enumerate(self.scenario.free_run):
             if rule.at is not None and time not in rule.at:
@@ -172,10 +186,11 @@ class ScenarioSystem:
                 if key in seen:
                     continue
                 seen.add(key)
-                firings.append([effect.ground(binding) for effect in rule.branches])
+                firings.append(_branches(rule, binding))
         if self.scenario.clock is None and not firings:
             return None
-        return [(frozenset().union(*(a for a, _ in choice)), frozenset().union(*(d for _, d in choice)))
+        return [(frozenset().union(*(a for a, _, _ in choice)), frozenset().union(*(d for _, d, _ in choice)),
+                 frozenset().union(*(h for _, _, h in choice)))
                 for choice in itertools.product(*firings)]
 
     def results(self, action: ActionName, state: Atoms) -> frozenset[Atoms] | None:
@@ -209,20 +224,40 @@ class ScenarioSystem:
 
     def des_denominator(self) -> int:
         """Every Des value is a rule, table or default value (``first``, ``min``) or
-        a product of distinct rule values (``product``)."""
+        a product of distinct rule values (``product``); a fused Des is the min,
+        the mean or the weighted sum of such values."""
         d = self.scenario.desirability
         dens = [d.default.denominator, *(v.denominator for v in d.table.values())]
         rule_dens = [r.value.denominator for r in d.rules]
         if d.combine == "product":
-            return math.lcm(*dens, math.prod(rule_dens))
-        return math.lcm(*dens, *rule_dens)
+            base = math.lcm(*dens, math.prod(rule_dens))
+        else:
+            base = math.lcm(*dens, *rule_dens)
+        if d.fuse == "mean":
+            return base * len(d.humans)
+        if d.fuse == "weighted":
+            return base * math.lcm(*(w.denominator for w in d.weights.values()))
+        return base
 
     def _desirability(self, state: Atoms) -> Fraction:
         d = self.scenario.desirability
         name = self._names.get(state)
         if name is not None and name in d.table:
             return d.table[name]
-        matches = (rule.value for rule in d.rules if rule.condition.holds(state))
+        if d.fuse is None:
+            return self._combined(state, None)
+        values = [self._combined(state, human) for human in d.humans]
+        if d.fuse == "min":
+            return min(values)
+        if d.fuse == "mean":
+            return sum(values, Fraction(0)) / len(values)
+        return sum((d.weights[h] * v for h, v in zip(d.humans, values)), Fraction(0))
+
+    def _combined(self, state: Atoms, human: str | None) -> Fraction:
+        """The rules that hold (everyone's, and ``human``'s), combined."""
+        d = self.scenario.desirability
+        matches = (rule.value for rule in d.rules
+                   if (rule.human is None or rule.human == human) and rule.condition.holds(state))
         if d.combine == "first":
             return next(matches, d.default)
         values = list(matches)

@@ -57,28 +57,53 @@ def crosscheck(system: DynamicSystem, engines: list[Engine], states: list, looka
     for state in states:
         if progress is not None:
             progress.working_on(system.label(state))
-        label = system.label(state)
-        report.states += 1
-        tables = []
-        evaluations = []
-        for engine in engines:
-            tables.append({(o.kind, o.action, o.k): o.degree for o in engine.pool(state, lookahead)})
-            evaluations.append(engine.evaluate(state, lookahead))
-        keys = sorted(set().union(*tables), key=lambda t: (t[2], t[0], t[1]))
-        for key in keys:
-            report.quantities += 1
-            got = [t.get(key) for t in tables]
-            if any(g != got[0] for g in got):
-                kind, action, k = key
-                report.mismatches.append(Mismatch(label, action, str(kind), k, {
-                    e.name: ("missing" if g is None else format_degree(g)) for e, g in zip(engines, got)}))
-        report.quantities += 2
-        eqs = [ev.eq for ev in evaluations]
-        if any(q != eqs[0] for q in eqs):
-            report.mismatches.append(Mismatch(label, None, "eq", lookahead, {e.name: format_degree(q) for e, q in zip(engines, eqs)}))
-        chosen = [_chosen_text(ev) for ev in evaluations]
-        if any(c != chosen[0] for c in chosen):
-            report.mismatches.append(Mismatch(label, None, "chosen", None, dict(zip(report.engines, chosen))))
+        _compare(report, engines, state, system.label(state), lookahead)
         if progress is not None:
             progress.advance()
     return report
+
+
+def crosscheck_early(pipeline, names: list[str], states: list, lookahead: int, conventions, timeout: float | None,
+                     progress=None) -> Report:
+    """The early mode: at each state, every engine on that state's
+    intention-aware system ``Sigma_I`` with its K (:mod:`~proactive_logic.pipeline.early`)."""
+    from ..engines.protocol import make_engine
+
+    report = Report(list(names))
+    for state in states:
+        label = pipeline.system.label(state)
+        if progress is not None:
+            progress.working_on(f"{label} (planning)")
+        model, K, _ = pipeline.early_model(state, lookahead)
+        if progress is not None:
+            progress.working_on(label)
+        engines = [make_engine(n, model, conventions, timeout) for n in names]
+        _compare(report, engines, state, label, K)
+        if progress is not None:
+            progress.advance()
+    return report
+
+
+def _compare(report: Report, engines: list[Engine], state, label: str, lookahead: int) -> None:
+    """Every quantity at ``state`` by every engine, its mismatches added to ``report``."""
+    report.states += 1
+    tables = []
+    evaluations = []
+    for engine in engines:
+        tables.append({(o.kind, o.action, o.k): o.degree for o in engine.pool(state, lookahead)})
+        evaluations.append(engine.evaluate(state, lookahead))
+    keys = sorted(set().union(*tables), key=lambda t: (t[2], t[0], t[1]))
+    for key in keys:
+        report.quantities += 1
+        got = [t.get(key) for t in tables]
+        if any(g != got[0] for g in got):
+            kind, action, k = key
+            report.mismatches.append(Mismatch(label, action, str(kind), k, {
+                e.name: ("missing" if g is None else format_degree(g)) for e, g in zip(engines, got)}))
+    report.quantities += 2
+    eqs = [ev.eq for ev in evaluations]
+    if any(q != eqs[0] for q in eqs):
+        report.mismatches.append(Mismatch(label, None, "eq", lookahead, {e.name: format_degree(q) for e, q in zip(engines, eqs)}))
+    chosen = [_chosen_text(ev) for ev in evaluations]
+    if any(c != chosen[0] for c in chosen):
+        report.mismatches.append(Mismatch(label, None, "chosen", None, dict(zip(report.engines, chosen))))
