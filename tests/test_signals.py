@@ -224,6 +224,7 @@ def test_ctrl_c_during_the_start_is_one_line(tmp_path, after):
 _HALF_BUILT = """
 import importlib
 import sys
+import time
 
 from proactive_logic.cli import main as entry   # before the module of the same name rebinds cli.main
 
@@ -241,9 +242,19 @@ class HalfBuilt:                     # like z3's Context when Ctrl-C lands insid
 
 
 CYCLE = sys.argv[2] == "cycle"
+IN_A_DESTRUCTOR = sys.argv[2] == "in-a-destructor"
+
+
+class InterruptedWhileCollected:     # as if Ctrl-C landed while the collector ran z3's AstRef.__del__
+    def __del__(self):
+        raise KeyboardInterrupt
 
 
 def interrupted(args):
+    if IN_A_DESTRUCTOR:
+        InterruptedWhileCollected()      # collected at once: the interrupt is raised in __del__
+        time.sleep(20)                   # the rest of the command
+        return 0
     HalfBuilt(cycle=CYCLE)
 
 
@@ -278,6 +289,14 @@ sys.exit(entry())
 def test_an_object_the_interrupt_left_half_built_is_let_go_quietly(cycle):
     done = subprocess.run([sys.executable, "-c", _HALF_BUILT, "after", cycle], capture_output=True, text=True)
     assert (done.returncode, done.stderr) == (130, "proactive: interrupted\n")
+
+
+def test_an_interrupt_raised_in_a_destructor_is_delivered_again():
+    started = time.perf_counter()
+    done = subprocess.run([sys.executable, "-c", _HALF_BUILT, "after", "in-a-destructor"], capture_output=True,
+                          text=True, timeout=60)
+    assert (done.returncode, done.stderr) == (130, "proactive: interrupted\n")
+    assert time.perf_counter() - started < 15          # not after the command's 20 s
 
 
 def test_an_object_that_fails_before_any_interrupt_is_reported():

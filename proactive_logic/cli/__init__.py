@@ -27,6 +27,8 @@ def _terminate(signum, frame) -> None:
 
 
 _interrupted = False
+REDELIVER_AFTER = 0.05
+"""Seconds after which an interrupt swallowed by a destructor is sent again."""
 
 
 def note_interrupt() -> None:
@@ -37,11 +39,24 @@ def note_interrupt() -> None:
 
 
 def _quiet_after_interrupt(unraisable, *, default=sys.unraisablehook) -> None:
-    """``sys.unraisablehook`` of the command's process.  A Ctrl-C that lands inside
-    a constructor (z3's ``Context.__init__``, say) leaves an object whose
-    ``__del__`` fails when it is collected, after the one line was printed; that
-    is the interrupt's doing, not news for the user.  Before any interrupt every
-    such error is reported as usual."""
+    """``sys.unraisablehook`` of the command's process.
+
+    A Ctrl-C (or SIGTERM) that lands while a destructor runs (z3's
+    ``AstRef.__del__``, called by the garbage collector anywhere) is raised
+    inside it, where Python reports it and swallows it: it is delivered again,
+    so that the command still ends with its one line.  A Ctrl-C that lands
+    inside a constructor (z3's ``Context.__init__``) leaves an object whose
+    ``__del__`` fails when it is collected, after the one line was printed;
+    that is the interrupt's doing, not news for the user.  Before any
+    interrupt every other such error is reported as usual."""
+    error = unraisable.exc_value
+    if isinstance(error, KeyboardInterrupt):
+        if not _interrupted:    # sent again from a thread, once this hook has returned (from here it would land here)
+            import threading
+
+            again = signal.SIGTERM if isinstance(error, Terminated) else signal.SIGINT
+            threading.Timer(REDELIVER_AFTER, os.kill, (os.getpid(), again)).start()
+        return
     if not _interrupted:
         default(unraisable)
 
