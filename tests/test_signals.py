@@ -243,6 +243,13 @@ class HalfBuilt:                     # like z3's Context when Ctrl-C lands insid
 
 CYCLE = sys.argv[2] == "cycle"
 IN_A_DESTRUCTOR = sys.argv[2] == "in-a-destructor"
+IN_CTYPES = sys.argv[2] == "in-ctypes"
+
+
+class Landing:                       # as if Ctrl-C landed while ctypes converted a z3 call's argument
+    @classmethod
+    def from_param(cls, value):
+        raise KeyboardInterrupt
 
 
 class InterruptedWhileCollected:     # as if Ctrl-C landed while the collector ran z3's AstRef.__del__
@@ -251,6 +258,10 @@ class InterruptedWhileCollected:     # as if Ctrl-C landed while the collector r
 
 
 def interrupted(args):
+    if IN_CTYPES:
+        import ctypes
+
+        ctypes.CFUNCTYPE(None, ctypes.c_int, Landing)(lambda a, b: None)(1, 2)
     if IN_A_DESTRUCTOR:
         InterruptedWhileCollected()      # collected at once: the interrupt is raised in __del__
         time.sleep(20)                   # the rest of the command
@@ -297,6 +308,13 @@ def test_an_interrupt_raised_in_a_destructor_is_delivered_again():
                           text=True, timeout=60)
     assert (done.returncode, done.stderr) == (130, "proactive: interrupted\n")
     assert time.perf_counter() - started < 15          # not after the command's 20 s
+
+
+def test_an_interrupt_wrapped_by_ctypes_is_an_interrupt():
+    # ctypes turns it into "ArgumentError: argument 2: KeyboardInterrupt: "
+    done = subprocess.run([sys.executable, "-c", _HALF_BUILT, "after", "in-ctypes"], capture_output=True, text=True,
+                          timeout=60)
+    assert (done.returncode, done.stderr) == (130, "proactive: interrupted\n")
 
 
 def test_an_object_that_fails_before_any_interrupt_is_reported():

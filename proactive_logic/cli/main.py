@@ -51,17 +51,42 @@ def _main(argv: Sequence[str] | None) -> int:
         print(f"proactive: {one_line(str(_as_given(error)))}", file=sys.stderr)
         return int(error.exit_code)
     except KeyboardInterrupt as interrupt:
-        note_interrupt()
-        if type(interrupt).__name__ == "Terminated":    # SIGTERM (proactive_logic.cli.Terminated)
-            print("proactive: terminated", file=sys.stderr)
-            return int(ExitCode.TERMINATED)
-        print("proactive: interrupted", file=sys.stderr)
-        return int(ExitCode.INTERRUPTED)
+        return _interrupted(type(interrupt).__name__)
     except BrokenPipeError:
         return int(ExitCode.OK)
     except Exception as error:  # a bug: one line, unless debugging
+        wrapped = _wrapped_interrupt(error)
+        if wrapped is not None:
+            return _interrupted(wrapped)
         if os.environ.get("PROACTIVE_DEBUG"):
             raise
         print(one_line(f"proactive: internal error: {type(error).__name__}: {error}") +
               " (set PROACTIVE_DEBUG=1 for a traceback)", file=sys.stderr)
         return int(ExitCode.INTERNAL)
+
+
+def _interrupted(name: str) -> int:
+    note_interrupt()
+    if name == "Terminated":    # SIGTERM (proactive_logic.cli.Terminated)
+        print("proactive: terminated", file=sys.stderr)
+        return int(ExitCode.TERMINATED)
+    print("proactive: interrupted", file=sys.stderr)
+    return int(ExitCode.INTERRUPTED)
+
+
+def _wrapped_interrupt(error: BaseException) -> str | None:
+    """The interrupt an error stands for, if any: a Ctrl-C that lands while
+    ctypes converts a solver call's arguments comes out as ``ArgumentError:
+    argument 2: KeyboardInterrupt: ``, with the interrupt only in its text;
+    elsewhere it is the error's cause or context."""
+    seen = set()
+    while error is not None and id(error) not in seen:
+        seen.add(id(error))
+        if isinstance(error, KeyboardInterrupt):
+            return type(error).__name__
+        if type(error).__name__ == "ArgumentError":
+            for name in ("Terminated", "KeyboardInterrupt"):
+                if f": {name}:" in str(error) or str(error).startswith(f"{name}:"):
+                    return name
+        error = error.__cause__ or error.__context__
+    return None

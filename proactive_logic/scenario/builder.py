@@ -39,12 +39,27 @@ class ScenarioBuilder:
         self._pddl = (domain, problem)
         return self
 
-    def agents(self, human: list[str], robot: list[str]) -> "ScenarioBuilder":
-        self.data["agents"] = {"human": list(human), "robot": list(robot)}
+    def agents(self, human: list[str] | None = None, robot: list[str] = (),
+               humans: dict[str, list[str]] | None = None) -> "ScenarioBuilder":
+        """One human's actions (``human``), or several humans' (``humans``: name -> actions)."""
+        self.data["agents"] = {"robot": list(robot)}
+        if human is not None:
+            self.data["agents"]["human"] = list(human)
+        if humans is not None:
+            self.data["agents"]["humans"] = {name: list(actions) for name, actions in humans.items()}
         return self
 
-    def hirr(self, des_change: str = "clamp", effect: str = "1/2") -> "ScenarioBuilder":
+    def hirr(self, des_change: str = "clamp", effect: str = "1/2", collaboration: bool | None = None) -> "ScenarioBuilder":
         self.data["hirr"] = {"des_change": des_change, "effect": str(effect)}
+        if collaboration is not None:
+            self.data["hirr"]["collaboration"] = collaboration
+        return self
+
+    def eqm(self, lookahead: int | str, max_lookahead: int | None = None) -> "ScenarioBuilder":
+        """``[eqm]``: ``lookahead = "plan"`` makes the early mode's K follow the plan."""
+        self.data["eqm"] = {"lookahead": lookahead}
+        if max_lookahead is not None:
+            self.data["eqm"]["max_lookahead"] = max_lookahead
         return self
 
     def loop(self, ignorable: list[str]) -> "ScenarioBuilder":
@@ -55,20 +70,33 @@ class ScenarioBuilder:
         self.data["clock"] = {"atom": atom, "start": start, "end": end}
         return self
 
-    def free_run(self, name: str, if_: list[str], then: list[list[str]], at: int | list[int] | None = None) -> "ScenarioBuilder":
+    def free_run(self, name: str, if_: list[str], then: list[list[str]], at: int | list[int] | None = None,
+                 human: str | list[str] | None = None) -> "ScenarioBuilder":
+        """A free-run rule; ``human``: the human action each branch stands for (``""``: none)."""
         rule = {"name": name, "if": list(if_), "then": [list(b) for b in then]}
         if at is not None:
             rule["at"] = at
+        if human is not None:
+            rule["human"] = human if isinstance(human, str) else list(human)
         self.data.setdefault("free_run", []).append(rule)
         return self
 
-    def desirability(self, combine: str = "first", default: str = "1") -> "ScenarioBuilder":
-        self.data.setdefault("desirability", {}).update({"combine": combine, "default": str(default)})
+    def desirability(self, combine: str = "first", default: str = "1", fuse: str | None = None,
+                     weights: dict[str, str] | None = None) -> "ScenarioBuilder":
+        """Des: how rules combine, the default; several humans: ``fuse`` and its ``weights``."""
+        des = self.data.setdefault("desirability", {})
+        des.update({"combine": combine, "default": str(default)})
+        if fuse is not None:
+            des["fuse"] = fuse
+        if weights is not None:
+            des["weights"] = {h: str(w) for h, w in weights.items()}
         return self
 
-    def des_rule(self, name: str, if_: list[str], des: str) -> "ScenarioBuilder":
-        self.data.setdefault("desirability", {}).setdefault("rule", []).append(
-            {"name": name, "if": list(if_), "des": str(des)})
+    def des_rule(self, name: str, if_: list[str], des: str, human: str | None = None) -> "ScenarioBuilder":
+        rule = {"name": name, "if": list(if_), "des": str(des)}
+        if human is not None:
+            rule["human"] = human
+        self.data.setdefault("desirability", {}).setdefault("rule", []).append(rule)
         return self
 
     def des_table(self, values: dict[str, str]) -> "ScenarioBuilder":
@@ -85,8 +113,10 @@ class ScenarioBuilder:
         self.data.setdefault("schemes", {})[name] = spec
         return self
 
-    def goal(self, name: str, literals: list[str]) -> "ScenarioBuilder":
-        self.data.setdefault("goals", {})[name] = list(literals)
+    def goal(self, name: str, literals: list[str], human: str | None = None) -> "ScenarioBuilder":
+        """A goal of the human (or, with ``human``, of that one of several humans)."""
+        goals = self.data.setdefault("goals", {})
+        (goals.setdefault(human, {}) if human is not None else goals)[name] = list(literals)
         return self
 
     def state(self, name: str, *, init: bool = False, atoms: list[str] | None = None, base: str | None = None,
