@@ -289,3 +289,17 @@ def test_collaboration_needs_several_humans(tmp_path):
     directory = _copy(tmp_path, EXAMPLES / "hiking", lambda t: t.replace('[hirr]\n', '[hirr]\ncollaboration = true\n'))
     with pytest.raises(InputError, match="collaboration needs several humans"):
         load(directory)
+
+
+def test_each_human_is_observed_through_their_own_actions(tmp_path, hikers):
+    from proactive_logic.hirr.recognition import observed_actions
+    loaded, pipeline = hikers
+    history = (loaded.state("morning"), loaded.state("hike-and-fish"))
+    pddl = loaded.scenario.pddl
+    assert [observed_actions(pddl, p.actions, history) for p in pipeline.parties] == [("ann_take(boots)",),
+                                                                                       ("ben_take(rod)",)]
+    directory = _copy(tmp_path, HIKERS, lambda t: t.replace('des_change = "clamp"', 'method = "cost-difference"\n'
+                                                                                   'des_change = "clamp"'))
+    costed = load(directory)
+    d = Pipeline(costed.scenario, costed.system).decide(costed.state("hike-and-fish"), "hirr", 2, history)
+    assert d.intentions() == {"ann": "hiking", "ben": "fishing"}

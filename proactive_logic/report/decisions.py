@@ -70,10 +70,16 @@ def _recognition_json(rec) -> dict | None:
     return {"goal": rec.intention, "plan": list(rec.plan), "plan_lengths": rec.plan_lengths}
 
 
-def intentions_json(decision: Decision) -> dict[str, dict | None]:
-    """Several humans: each human's intention; a collective one is each member's,
-    with ``"collective"``, the members."""
-    out: dict[str, dict | None] = {}
+def _several(system: DynamicSystem) -> bool:
+    scenario = getattr(system, "scenario", None)
+    return scenario is not None and scenario.several_humans
+
+
+def intentions_json(decision: Decision, scenario) -> dict[str, dict | None]:
+    """Several humans: each human's intention (null where none is recognised, or
+    HIRR did not run); a collective one is each member's, with ``"collective"``,
+    the members."""
+    out: dict[str, dict | None] = {h.name: None for h in scenario.humans}
     for party, rec in decision.recognitions.items():
         members = party.split(COLLECTIVE) if party else [SINGLE_HUMAN]
         body = _recognition_json(rec)
@@ -110,7 +116,7 @@ def step_json(system: DynamicSystem, label: str, decision: Decision) -> dict:
         "atoms": sorted(system.atoms(decision.state)),
         "des": format_degree(system.des(decision.state)),
         "eq": format_degree(decision.eq),
-        **({"intentions": intentions_json(decision)} if decision.recognition is None and decision.recognitions
+        **({"intentions": intentions_json(decision, system.scenario)} if _several(system)
            else {"intention": intention_json(decision)}),
         **({"lookahead": decision.lookahead} if decision.mode == "early" else {}),
         "opportunities": [opportunity_json(o, True) for o in decision.opportunities],
