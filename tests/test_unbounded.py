@@ -104,6 +104,14 @@ def _system(des: dict, free: dict, actions: dict, lookahead: int) -> ExplicitSys
 DEAD_END = _system({"x0": "1/2", "x1": "0"}, {"x0": ["x1"]}, {"a": {"x0": ["x0"]}, "b": {"x1": ["x0", "x1"]}}, 2)
 BRANCHING = _system({"x0": "1", "x1": "1/4", "x2": "3/4"}, {"x0": ["x1", "x2"], "x2": ["x2"]},
                     {"a": {"x1": ["x2"]}}, 2)
+# a dead end (s0) under every action's self-loop, entered from both other states: z3 took over a minute on
+# it before the instances carried the domain closure at the witnesses
+DEAD_END_ENTERED = ExplicitSystem(
+    {"s0": ExplicitState("s0", frozenset(), Fraction(0)), "s1": ExplicitState("s1", frozenset({"p1"}), Fraction(0)),
+     "s2": ExplicitState("s2", frozenset({"p2"}), Fraction(0))},
+    {"s1": frozenset({"s0", "s1", "s2"}), "s2": frozenset({"s0", "s1"})},
+    {"a0": {"s0": frozenset({"s0"}), "s1": frozenset({"s1"}), "s2": frozenset({"s0", "s1"})},
+     "a1": {"s0": frozenset({"s0"}), "s1": frozenset({"s1"})}}, 2)
 CONVENTIONS = {**NAMED, INF_EMPTY_ONE_STUTTER.name: INF_EMPTY_ONE_STUTTER}
 HIRR_DEGREE = Fraction(1, 2)
 
@@ -116,6 +124,7 @@ HIRR_DEGREE = Fraction(1, 2)
 @example(system=DEAD_END, conventions="inf-empty-one+stutter", fixed=True, at=0)
 @example(system=BRANCHING, conventions="default", fixed=False, at=0)
 @example(system=BRANCHING, conventions="inf-empty-one", fixed=True, at=0)
+@example(system=DEAD_END_ENTERED, conventions="stutter", fixed=False, at=0)
 def test_the_unbounded_definitions_give_the_reference_values_on_a_concrete_system(system, conventions, fixed, at):
     """Instantiate the sorts by an explicit system's states and actions (the proofs'
     axioms, with a symbolic look-ahead, instantiated at them and at k = -1 .. K + 1; or
@@ -140,6 +149,7 @@ def test_the_unbounded_definitions_give_the_reference_values_on_a_concrete_syste
         best = max([o.degree for o in pool] + [Fraction(0)])
         claims.append(d.pool_max(states[state], K, extra=z3.RealVal(str(HIRR_DEGREE))) ==
                       z3.RealVal(str(max(best, HIRR_DEGREE))))
+    # after the claims: their terms make the aggregates' axioms, which the instances must include
     facts = facts + d.instances(list(states.values()), list(actions.values()), K)
     assert _check(facts) == "sat"
     assert _check(facts + [z3.Not(z3.And(claims))]) == "unsat"

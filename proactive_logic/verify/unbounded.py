@@ -75,6 +75,7 @@ class Definitions:
         self._bf: dict = {}
         self.axioms: list[z3.BoolRef] = []
         self._aggregates: dict[str, Aggregate] = {}
+        self._instantiated = False   # instances() taken: a later aggregate's axioms would be missing from them
         x, y, u, s, t = z3.Consts("x y u s t", S)
         a = z3.Const("a", A)
         k = z3.Int("k")
@@ -147,11 +148,20 @@ class Definitions:
         return self._bf[j](a, s, k, x)
 
     # -- aggregates ---------------------------------------------------------------------------
+    def _new_aggregate(self, name: str) -> None:
+        """An aggregate's axioms are made with its first term; refused once :meth:`instances`
+        has instantiated the axioms, which would then silently lack them (and leave the
+        aggregate uninterpreted on the concrete system)."""
+        if self._instantiated:
+            raise RuntimeError(f"the aggregate {name} is made after instances() were taken, which lack its "
+                               "axioms: build every term first")
+
     def aggregate(self, name: str, params: list, member: Callable, value: Callable, empty, maximum: bool) -> Aggregate:
         """max/min of ``value(p, x)`` over the x with ``member(p, x)``; ``empty`` when there is none."""
         found = self._aggregates.get(name)
         if found is not None:
             return found
+        self._new_aggregate(name)
         bound = z3.Function(name, *params, z3.RealSort())
         witness = z3.Function(f"{name}_w", *params, self.State)
         p = [z3.Const(f"p{i}", sort) for i, sort in enumerate(params)]
@@ -250,6 +260,7 @@ class Definitions:
             in_range = lambda kk: True  # noqa: E731
             args = (s,)
         if name not in self._aggregates:
+            self._new_aggregate(name)
             self.axioms += [z3.ForAll(v, b >= 0), z3.ForAll(v + [a], b >= self.opp(0, a, x, 0))]
             self.axioms[-1] = z3.ForAll(v + [a], b >= self.opp(0, a, x, 0), patterns=[z3.MultiPattern(b, self.key(0, a, x, 0))])
             for i, kk in members:
@@ -299,9 +310,17 @@ class Definitions:
 
     def instances(self, states: list, actions: list, lookahead: int) -> list:
         """Every axiom instantiated at the given state and action constants and at the
-        look-aheads -1 .. lookahead + 1: quantifier-free consequences of the axioms (a
-        solver decides them), enough to evaluate every term up to ``lookahead`` on a
-        concrete system whose elements are exactly these constants."""
+        look-aheads -1 .. lookahead + 1 (simplified, the trivial ones left out):
+        quantifier-free consequences of the axioms (a solver decides them), enough to
+        evaluate every term up to ``lookahead`` on a concrete system whose elements are
+        exactly these constants; with that system's domain closure at every other State
+        or Action term of the instances (a witness, a predecessor, a successor: it is one
+        of the constants), which z3 would otherwise find only by model-based
+        instantiation of :meth:`concrete`'s quantified closure, many times slower.
+
+        The axioms are those made so far: an aggregate's axioms are made with its first
+        term, so every term must be built before (a later aggregate is refused)."""
+        self._instantiated = True
         domains = {"State": states, "Action": actions, "Int": [z3.IntVal(i) for i in range(-1, lookahead + 2)]}
 
         def instantiate(f) -> list:
@@ -313,4 +332,19 @@ class Definitions:
                 out += instantiate(z3.substitute_vars(f.body(), *reversed(values)))  # Var(0) is the last bound
             return out
 
-        return [g for axiom in self.axioms for g in instantiate(axiom)]
+        ground = [g for g in (z3.simplify(f) for axiom in self.axioms for f in instantiate(axiom)) if not z3.is_true(g)]
+        elements = {str(self.State): states, str(self.Action): actions}
+        constants = {c.get_id() for c in states + actions}
+        seen, todo, closure = set(), list(ground), []
+        while todo:
+            t = todo.pop()
+            if t.get_id() in seen:
+                continue
+            seen.add(t.get_id())
+            if not z3.is_app(t):
+                continue
+            todo += t.children()
+            among = elements.get(str(t.sort()))
+            if among and t.get_id() not in constants:
+                closure.append(z3.Or([t == c for c in among]))
+        return ground + closure
