@@ -302,3 +302,20 @@ def test_a_scheme_named_like_the_help_is_refused(tmp_path):
     pipeline = Pipeline(loaded.scenario, loaded.system)
     with pytest.raises(Exception, match="the name of HIRR's help"):
         pipeline.decide(loaded.state("with-bag"), "early", 2)
+
+
+def test_a_later_step_may_undo_an_earlier_ones_effect():
+    # pick_key adds holding, unlock deletes it: once unlocked, the key in hand is no longer expected
+    loaded = load(ROOT / "tests" / "data" / "early" / "door")
+    pipeline = Pipeline(loaded.scenario, loaded.system)
+    start = loaded.state("s0")
+    model = pipeline.decide(start, "early", 3).model
+    assert model.intention.plan == ("pick_key", "unlock", "leave")
+    opened = frozenset({"unlocked", "time(2)"})
+    assert model.next_step(opened) == "leave" and model.pending(opened) == (frozenset({"leave"}),)
+    assert model.results(help_action(model.intention), opened) == frozenset({opened | {"out"}})
+    out = frozenset({"unlocked", "out", "time(3)"})
+    assert model.pending(out) == (frozenset(),) and out not in model.predicted
+    assert model.des(out) == loaded.system.des(out)        # the plan is done there: its own Des
+    holding = frozenset({"holding", "time(1)"})
+    assert model.next_step(holding) == "unlock"

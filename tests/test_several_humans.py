@@ -213,6 +213,8 @@ def test_intends_a_human_a_goal_in_both_checkers(hikers):
     ("F intends(carl, hiking)", "unknown human 'carl' (the humans: ann, ben)"),
     ("F intends(ben, hiking)", "unknown goal (expected one of fishing, reading)"),
     ("F intends(ann, hiking, x)", "takes a goal, or a human and a goal"),
+    ("F intends(ann, f(x,y))", "takes two names"),
+    ("F intends(f(x,y), hiking)", "takes two names"),
 ])
 def test_an_unknown_human_or_goal_is_one_line(capsys, formula, problem):
     assert main(["check", str(HIKERS), "--policy", "hirr", "--property", formula]) == 2
@@ -269,6 +271,12 @@ BAD = [
      'need fuse = "weighted"'),
     (HIKERS, '[hirr]\n', '[hirr]\ncollaboration = "yes"\n', "hirr.collaboration", "true or false"),
     (TOGETHER, "collaboration = true ", "collaboration = false", "goals.full_breakfast", "per human"),
+    (HIKERS, 'ann = ["ann_take", "ann_leave"]', 'Ann = ["ann_take", "ann_leave"]', "agents.humans.Ann", "lower-case"),
+    (HIKERS, 'ben = ["ben_take", "ben_leave"]', 'ben = ["ann_take", "ben_leave"]', "agents.humans.ben[0]",
+     "also ann's"),
+    (HIKERS, 'human = ["ann_take(boots)", "ann_take(bag)"]', 'human = ["ann_take(boots)", " "]',
+     "free_run.ann_starts.human[1]", 'write ""'),
+    (HIKERS, '[goals.ben]\nfishing', '[goals.ben.x]\nfishing', "goals.ben.x", "a goal is a list of literals"),
 ]
 
 
@@ -303,3 +311,30 @@ def test_each_human_is_observed_through_their_own_actions(tmp_path, hikers):
     costed = load(directory)
     d = Pipeline(costed.scenario, costed.system).decide(costed.state("hike-and-fish"), "hirr", 2, history)
     assert d.intentions() == {"ann": "hiking", "ben": "fishing"}
+
+
+def test_a_single_human_may_have_a_name(tmp_path):
+    # [agents.humans] with one entry: one human, whose name the property language uses
+    def named(text):
+        return text.replace('human = ["gather", "leave_object", "leave_home", "clean_dishes"]\n', "").replace(
+            "[agents]\n", '[agents.humans]\nuser = ["gather", "leave_object", "leave_home", "clean_dishes"]\n\n[agents]\n', 1)
+    loaded = load(_copy(tmp_path, EXAMPLES / "hiking", named))
+    assert [h.name for h in loaded.scenario.humans] == ["user"] and not loaded.scenario.several_humans
+    loop = loop_of(loaded, Policy("integrated", 2))
+    for checker in ("asp", "explicit"):
+        assert check(loop, loaded.state("s0"), parse("G (intends(hiking) -> intends(user, hiking))"), None, checker).holds
+
+
+def test_the_factored_encoding_is_refused_for_a_fused_des_everywhere(tmp_path, capsys):
+    assert main(["export-facts", str(TOGETHER), "--encoding", "factored", "--state", "eggs-on",
+                 "-o", str(tmp_path / "f.lp")]) == 2
+    assert main(["crosscheck", str(HIKERS), "--engines", "reference,asp-factored"]) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 2 and "--encoding" in err[0] and "--engines" in err[1] and not (tmp_path / "f.lp").exists()
+
+
+def test_the_early_crosscheck_refuses_cost_difference(tmp_path, capsys):
+    directory = _copy(tmp_path, HIKERS, lambda t: t.replace('des_change = "clamp"', 'method = "cost-difference"\n'
+                                                                                   'des_change = "clamp"'))
+    assert main(["crosscheck", str(directory), "--mode", "early"]) == 2
+    assert "cost-difference" in capsys.readouterr().err

@@ -28,7 +28,7 @@ from ..scenario.loading import load, load_scenario
 from ..scenario.system import ScenarioSystem
 from ..verify.crosscheck import crosscheck, crosscheck_early
 from ..verify.reproduce import TABLES, reproduce
-from ..vocabulary import CROSSCHECK_ENGINES, AspEncoding, EngineName, Mode, PictureFormat, count, words
+from ..vocabulary import CROSSCHECK_ENGINES, AspEncoding, EngineName, Mode, PictureFormat, RecognitionMethod, count, words
 from .common import answer, hint_path, shown, conventions_of, engine_of, lookahead_of, pipeline_of, print_json, start_of, write_output
 
 
@@ -126,11 +126,19 @@ def cmd_crosscheck(args: argparse.Namespace) -> int:
         names = [n.strip() for n in args.engines.split(",")]
     else:
         names = [n for n in CROSSCHECK_ENGINES if supports(n, loaded.system) is None]
+    for n in names:
+        refused = supports(EngineName(n), loaded.system) if n in tuple(EngineName) else None
+        if refused is not None:
+            raise InputError(None, "--engines", refused)
     states = loaded.all_states()
     early = args.mode == Mode.EARLY
     if early:
         if loaded.scenario is None:
             raise InputError(loaded.source, "--mode", "the early mode needs a scenario directory (goals, PDDL)")
+        if loaded.scenario.recognition is RecognitionMethod.COST_DIFFERENCE:
+            raise InputError(loaded.source, "--mode", "the early crosscheck recognises at each state alone; [hirr] "
+                                                      "method = cost-difference reads the human's actions off an "
+                                                      "observed run (use shortest-plan)")
         # Sigma_I is derived from the scenario: the factored encoding, which reads its rules, becomes the explicit one
         names = list(dict.fromkeys(EngineName.ASP if n == EngineName.ASP_FACTORED else n for n in names))
         with Progress(len(states), "crosscheck") as progress:
@@ -224,8 +232,9 @@ def _facts(loaded, args: argparse.Namespace, lookahead: int) -> tuple[str, str]:
     system = loaded.system
     d = system.des_denominator()
     if args.encoding == AspEncoding.FACTORED:
-        if not isinstance(system, ScenarioSystem):
-            raise InputError(loaded.source, None, "the factored encoding needs a scenario directory")
+        refused = supports(EngineName.ASP_FACTORED, system)
+        if refused is not None:
+            raise InputError(loaded.source, "--encoding", refused.replace("asp-factored", "the factored encoding"))
         if args.state is None:
             raise InputError(None, "--state", "the factored encoding evaluates one state: give --state")
         facts = factored_facts(system, loaded.state(args.state))

@@ -61,6 +61,12 @@ class Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # type: ignore[override]
         self.exit(ExitCode.BAD_INPUT, f"{self.prog}: error: {message} (see --help)\n")
 
+    def _check_value(self, action, value) -> None:
+        """An invalid choice names the choices as they are typed (not as enum reprs)."""
+        if action.choices is not None and value not in action.choices:
+            shown = ", ".join(str(c) for c in action.choices)
+            raise argparse.ArgumentError(action, f"invalid choice: {value!r} (choose from {shown})")
+
 
 def whole(text: str) -> int:
     try:

@@ -50,7 +50,6 @@ from ..errors import InputError, ModelError
 from ..ltlf.semantics import Observation
 from ..model.system import DynamicSystem, StateKey
 from ..model.atoms import names_action
-from ..scenario.spec import SINGLE_HUMAN
 from ..vocabulary import PolicyName, RecognitionMethod, words
 from ..pipeline.activity import activity, decision_activity
 from ..pipeline.decision import Pipeline
@@ -163,7 +162,8 @@ class ClosedLoop:
         elif self.observe_intention:
             assert self.pipeline is not None
             intentions = self.pipeline.intentions(state)
-        intention = intentions.get(SINGLE_HUMAN)
+        single = len(intentions) == 1 and (self.pipeline is None or not self.pipeline.scenario.several_humans)
+        intention = next(iter(intentions.values())) if single else None
         pairs = frozenset((h, g) for h, g in intentions.items() if g is not None)
         if policy.name != "eqm" and decision is not None:
             chosen = decision.chosen

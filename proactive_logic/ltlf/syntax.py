@@ -275,7 +275,9 @@ class _Build(Transformer):
         text = "".join(str(i) for i in items)
         inner = items[1][1:-1] if len(items) > 1 else None
         if name == "intends" and inner is not None and _top_level(inner).count(",") == 1:
-            human, goal = (part.strip() for part in inner.split(","))
+            human, goal = (part.strip() for part in _split_top_level(inner))
+            if "(" in human or "(" in goal:
+                raise _Problem(name.column, f"intends(HUMAN, GOAL) takes two names, got {text}", name.line)
             return Intends(goal, name.column, name.line, human)
         if name in ("did", "intends"):
             if inner is None or "," in _top_level(inner):
@@ -294,6 +296,17 @@ def _top_level(text: str) -> str:
             out.append(ch)
         depth -= ch == ")"
     return "".join(out)
+
+
+def _split_top_level(text: str) -> list[str]:
+    """``text`` split at its commas outside parentheses."""
+    parts, depth, start = [], 0, 0
+    for i, ch in enumerate(text):
+        depth += (ch == "(") - (ch == ")")
+        if ch == "," and depth == 0:
+            parts.append(text[start:i])
+            start = i + 1
+    return parts + [text[start:]]
 
 
 class _Problem(Exception):

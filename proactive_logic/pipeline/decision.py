@@ -29,7 +29,7 @@ from ..hirr.recognition import (
 )
 from ..model.system import Atoms, Goal
 from ..hirr.planner import DEFAULT_PLANNER, DEFAULT_TIMEOUT, Planner
-from ..scenario.spec import SINGLE_HUMAN, Scenario
+from ..scenario.spec import Scenario
 from ..scenario.system import ScenarioSystem
 from ..vocabulary import COLLECTIVE, Mode, RecognitionMethod, Source
 from .early import Intention, IntentionModel, early_lookahead, help_action
@@ -80,6 +80,8 @@ class Decision:
     recognitions: Mapping[str | None, Recognition] = field(default_factory=dict)
     """Each party's recognition (:class:`Party`; the key ``None`` for a single human)."""
     proposals: Mapping[str | None, Proposal] = field(default_factory=dict)
+    members: Mapping[str | None, tuple[str, ...]] = field(default_factory=dict)
+    """Each party's humans (the one human of a single-human scenario: ``human``, or its name)."""
 
     def proposal_for(self, o: Opportunity) -> Proposal | None:
         """The HIRR proposal a HIRR opportunity stands for."""
@@ -87,17 +89,14 @@ class Decision:
 
     def intentions(self) -> dict[str, str | None]:
         """Each human's recognised goal (a collective one for each member)."""
-        return member_intentions(self.recognitions)
+        return member_intentions(self.recognitions, self.members)
 
 
-def member_intentions(recognitions: Mapping[str | None, Recognition]) -> dict[str, str | None]:
+def member_intentions(recognitions: Mapping[str | None, Recognition],
+                      members: Mapping[str | None, tuple[str, ...]]) -> dict[str, str | None]:
     """Each human's recognised goal, from each party's recognition: a collective
-    intention is each member's; the one human of a single-human scenario is ``human``."""
-    out: dict[str, str | None] = {}
-    for name, recognition in recognitions.items():
-        for member in (name.split(COLLECTIVE) if name else (SINGLE_HUMAN,)):
-            out[member] = recognition.intention
-    return out
+    intention is each member's."""
+    return {member: recognition.intention for name, recognition in recognitions.items() for member in members[name]}
 
 
 class Pipeline:
@@ -160,7 +159,8 @@ class Pipeline:
 
     def intentions(self, state: Atoms) -> dict[str, str | None]:
         """Each human's recognised goal at ``state`` (:func:`member_intentions`)."""
-        return member_intentions({name: found[0] for name, found in self.recognize_all(state).items()})
+        return member_intentions({name: found[0] for name, found in self.recognize_all(state).items()},
+                                 {p.name: p.members for p in self.parties})
 
     def decide(self, state: Atoms, mode: str, lookahead: int, history: tuple[Atoms, ...] = ()) -> Decision:
         """Algorithm 4 in ``mode``: the mode's pool, its Eq and its choice
@@ -187,7 +187,7 @@ class Pipeline:
         single = not self.scenario.several_humans
         return Decision(mode, state, pooled.eq, pooled.opportunities, pooled.chosen,
                         recognitions.get(None) if single else None, proposals.get(None) if single else None,
-                        evaluation, lookahead, model, recognitions, proposals)
+                        evaluation, lookahead, model, recognitions, proposals, {p.name: p.members for p in self.parties})
 
     def early_model(self, state: Atoms, lookahead: int, history: tuple[Atoms, ...] = ()) -> tuple[IntentionModel, int, dict]:
         """``Sigma_I`` at ``state``, its K, and each party's recognition and proposal there (:mod:`.early`)."""

@@ -8,11 +8,14 @@ Given a state ``s`` where HIRR recognises the intention ``g`` with the plan
 from ``p_{j-1}``.
 
 What is left of the plan, ``pending(x)``
-    The steps ``j`` whose ``Delta_j`` the state ``x`` does not carry (``x``
-    carries ``Delta_j`` when it holds every atom ``a_j`` adds and none it
-    deletes).  The plan is done in ``x`` when nothing is pending.  A plan of
-    independent steps may be done in any order: a step counts as done
-    whoever did it, and whenever.
+    ``x`` *carries* a change (adds, deletes) when it holds every atom added
+    and none deleted.  The plan's progress ``rho(x)`` is the largest ``j`` such
+    that ``x`` carries ``C_j``, the change from ``p_0`` to ``p_j`` (so a later
+    step may undo an earlier one's effect: picking up a key, then unlocking
+    with it); ``pending(x)`` is the steps ``j > rho(x)`` whose own change
+    ``Delta_j`` ``x`` does not carry (so independent steps may be done in any
+    order, whoever does them).  The plan is done in ``x`` when nothing is
+    pending.
 Free-run ``F_I(x)``
     The free-run choices at ``x`` in which the human takes a pending step of
     the plan (a branch of a rule marked ``human = ...`` stands for that
@@ -80,13 +83,15 @@ class Intention:
     plan: tuple[str, ...]
     deltas: tuple[tuple[frozenset[str], frozenset[str]], ...]
     party: str | None = None
+    cumulative: tuple[tuple[frozenset[str], frozenset[str]], ...] = ()
+    """``C_1 .. C_n``: the change from the decision state to after each step."""
     """Whose (several humans: a name, or ``ann+ben``); ``None`` for the one human."""
 
     @classmethod
     def of(cls, pddl: PddlModel, state: Atoms, recognition: Recognition, party: str | None = None) -> "Intention | None":
         if recognition.intention is None or not recognition.plan:
             return None
-        deltas, here = [], state
+        deltas, cumulative, here = [], [], state
         for step in recognition.plan:
             name, args = split_atom(step)
             try:
@@ -97,12 +102,20 @@ class Intention:
                 raise ModelError("hirr", f"the planner's action {step} is not applicable where its plan has it")
             after = ground.apply(here)
             deltas.append((after - here, here - after))
+            cumulative.append((after - state, state - after))
             here = after
-        return cls(recognition.intention, tuple(normal(a) for a in recognition.plan), tuple(deltas), party)
+        return cls(recognition.intention, tuple(normal(a) for a in recognition.plan), tuple(deltas), party,
+                   tuple(cumulative))
 
     def pending(self, atoms: Atoms) -> tuple[int, ...]:
-        """``pending(x)``: the plan's steps (from 0) whose change ``atoms`` does not carry."""
-        return tuple(j for j, (adds, deletes) in enumerate(self.deltas) if not adds <= atoms or deletes & atoms)
+        """``pending(x)``: the plan's steps (from 0) after its progress whose own change ``atoms`` does not carry."""
+        progress = max((j + 1 for j, change in enumerate(self.cumulative) if _carries(atoms, change)), default=0)
+        return tuple(j for j in range(progress, len(self.deltas)) if not _carries(atoms, self.deltas[j]))
+
+
+def _carries(atoms: Atoms, change: tuple[frozenset[str], frozenset[str]]) -> bool:
+    adds, deletes = change
+    return adds <= atoms and not deletes & atoms
 
 
 def early_lookahead(scenario, intentions: tuple[Intention, ...], lookahead: int) -> int:

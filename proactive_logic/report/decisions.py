@@ -10,7 +10,6 @@ from ..scenario.loading import Loaded
 from ..model.system import DynamicSystem
 from ..pipeline.activity import activity, decision_activity, grouped_lines
 from ..verify.reproduce import Cell
-from ..scenario.spec import SINGLE_HUMAN
 from ..vocabulary import COLLECTIVE, NO_INTENTION
 from .table import render, with_legend
 
@@ -81,7 +80,7 @@ def intentions_json(decision: Decision, scenario) -> dict[str, dict | None]:
     the members."""
     out: dict[str, dict | None] = {h.name: None for h in scenario.humans}
     for party, rec in decision.recognitions.items():
-        members = party.split(COLLECTIVE) if party else [SINGLE_HUMAN]
+        members = list(decision.members.get(party, ()))
         body = _recognition_json(rec)
         if body is not None and len(members) > 1:
             body["collective"] = members

@@ -5,6 +5,7 @@
 
 from __future__ import annotations
 
+import re
 from typing import TYPE_CHECKING, Any
 
 from ..model.atoms import Pattern, parse_literal
@@ -17,6 +18,7 @@ from .spec import SINGLE_HUMAN, Human
 if TYPE_CHECKING:
     from .sections import _Atoms
 
+HUMAN_NAME = re.compile(r"[a-z][a-z0-9_]*")
 PLAN_LOOKAHEAD = "plan"
 """``[eqm] lookahead = "plan"``: the early mode's K follows the recognised plan."""
 
@@ -36,13 +38,27 @@ def read_agents(r: Reader, top: dict, pddl: PddlModel) -> tuple[dict[str, tuple[
     table = r.table(agents["humans"], "agents.humans", None)
     if not table:
         raise r.fail("agents.humans", "name at least one human")
-    humans = {}
+    humans: dict[str, tuple[str, ...]] = {}
     for name, raw in table.items():
-        if not name.replace("_", "").replace("-", "").isalnum():
-            raise r.fail(f"agents.humans.{name}", "a human's name is letters, digits, - and _")
+        if not HUMAN_NAME.fullmatch(name):
+            raise r.fail(f"agents.humans.{name}", "a human's name is a lower-case letter, then lower-case letters, "
+                                                  "digits and _ (as intends(HUMAN, GOAL) writes it)")
         humans[name] = tuple(r.strings(raw, f"agents.humans.{name}"))
         _known_actions(r, pddl, humans[name], f"agents.humans.{name}")
     return humans, robot
+
+
+def check_own_actions(r: Reader, humans: dict[str, tuple[str, ...]], collaboration: bool) -> None:
+    """Without collaboration each action schema is one human's: HIRR tracks each one
+    through their own actions (a shared schema would let one plan with the other's)."""
+    if collaboration:
+        return
+    owner: dict[str, str] = {}
+    for name, actions in humans.items():
+        for i, action in enumerate(actions):
+            if owner.setdefault(action, name) != name:
+                raise r.fail(f"agents.humans.{name}[{i}]", f"{action!r} is also {owner[action]}'s: without [hirr] "
+                                                            f"collaboration each action schema is one human's")
 
 
 def _known_actions(r: Reader, pddl: PddlModel, names: tuple[str, ...], place: str) -> None:
@@ -58,6 +74,7 @@ def read_collaboration(r: Reader, top: dict, humans: dict) -> bool:
         raise r.fail("hirr.collaboration", f"expected true or false, got {value!r}")
     if value and len(humans) < 2:
         raise r.fail("hirr.collaboration", "collaboration needs several humans ([agents.humans])")
+    check_own_actions(r, humans, value)
     return value
 
 
@@ -89,7 +106,8 @@ def _goal_table(r: Reader, raw: Any, section: str, atoms: "_Atoms") -> tuple[Goa
     for name, value in r.table(raw, section, None).items():
         place = f"{section}.{name}"
         if isinstance(value, dict):
-            raise r.fail(place, "per-human goal tables need several humans ([agents.humans]) that do not collaborate")
+            raise r.fail(place, "per-human goal tables need several humans ([agents.humans]) that do not collaborate"
+                         if section == "goals" else "a goal is a list of literals, not a table")
         literals = []
         for i, text in enumerate(r.strings(value, place)):
             lit = parse_literal(text, f"{place}[{i}]")
@@ -137,9 +155,11 @@ def read_human_steps(r: Reader, rule: dict, place: str, branches: int, bound: fr
     steps: list[Pattern | None] = []
     for j, text in enumerate(texts):
         where = f"{place}.human[{j}]" if not isinstance(raw, str) else f"{place}.human"
-        if not text.strip():
+        if text == "":
             steps.append(None)
             continue
+        if not text.strip():
+            raise r.fail(where, 'write "" for a branch in which the human does none of their actions')
         lit = parse_literal(text, where)
         pattern = lit.pattern
         if not lit.positive:

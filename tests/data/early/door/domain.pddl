@@ -1,0 +1,7 @@
+(define (domain door)
+  (:requirements :strips :negative-preconditions)
+  (:predicates (holding) (unlocked) (out) (warned))
+  (:action pick_key :parameters () :precondition (not (holding)) :effect (holding))
+  (:action unlock :parameters () :precondition (holding) :effect (and (unlocked) (not (holding))))
+  (:action leave :parameters () :precondition (unlocked) :effect (out))
+  (:action warn :parameters () :precondition (not (warned)) :effect (warned)))

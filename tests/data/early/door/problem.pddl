@@ -1,0 +1,1 @@
+(define (problem door1) (:domain door) (:init) (:goal (out)))
