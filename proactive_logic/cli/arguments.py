@@ -25,8 +25,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"proactive-logic {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
-    for add in (_opps, _run, _recognize, _reproduce, _crosscheck, _check, _graph, _export_facts, _prove, _export,
-                _scenarios):
+    for add in (_opps, _run, _explain, _recognize, _reproduce, _crosscheck, _check, _graph, _export_facts, _prove,
+                _export, _scenarios):
         add(sub)
     return parser
 
@@ -200,6 +200,22 @@ def _export(sub) -> None:
     p.add_argument("-o", "--output", required=True, metavar="FILE", help="output file ('-' for standard output)")
     lookahead_option(p)
     p.set_defaults(func=commands.cmd_export)
+
+
+def _explain(sub) -> None:
+    p = subcommand(sub, "explain", "why this choice: each degree's derivation and its witnesses",
+                   "The chosen opportunity at a state and the runner-up (the best opportunity of another action), "
+                   "each degree derived: the formula of its type, the future state that attains each min and max "
+                   "and the Des rules that give it its Des; for HIRR the plan and the Des change.")
+    system_argument(p)
+    p.add_argument("--state", metavar="S", help="the state (default: the scenario's initial state)")
+    p.add_argument("--mode", choices=MODES, help="the proactive system (default: integrated for a scenario, eqm "
+                                                  "for an explicit system)")
+    lookahead_option(p)
+    conventions_option(p)
+    planner_options(p)
+    json_option(p)
+    p.set_defaults(func=commands.cmd_explain)
 
 
 def _scenarios(sub) -> None:

@@ -88,6 +88,43 @@ def cmd_run(args: argparse.Namespace) -> int:
     return ExitCode.OK
 
 
+def cmd_explain(args: argparse.Namespace) -> int:
+    from ..engines.reference import ReferenceEngine
+    from ..pipeline.explain import explain
+    from ..report.explain import explanation_json, explanation_text
+
+    loaded = load(args.system if args.system is not None else builtin_scenario())
+    lookahead = lookahead_of(loaded, args)
+    state_name = start_of(loaded, args)
+    state = loaded.state(state_name)
+    conventions = conventions_of(args)
+    mode = Mode(args.mode) if args.mode else (Mode.INTEGRATED if loaded.scenario is not None else Mode.EQM)
+    if loaded.scenario is None and mode is not Mode.EQM:
+        raise InputError(loaded.source, "--mode", f"mode {mode} needs a scenario directory (goals, PDDL); an "
+                                                  "explicit system has eqm only")
+    with Progress(1, "explain") as progress:
+        progress.working_on(f"mode {mode}, state {state_name}")
+        if loaded.scenario is not None:
+            pipeline = Pipeline(loaded.scenario, loaded.system, ReferenceEngine(loaded.system, conventions),
+                                args.planner, args.planner_timeout)
+            decision = pipeline.decide(state, mode, lookahead)
+            change = loaded.scenario.des_change
+        else:
+            from ..pipeline.decision import Decision
+
+            evaluation = ReferenceEngine(loaded.system, conventions).evaluate(state, lookahead)
+            decision = Decision(mode, state, evaluation.eq, evaluation.opportunities, evaluation.chosen, None, None,
+                                evaluation, lookahead)
+            change = None
+        explanation = explain(loaded.system, decision, conventions, change=change)
+    source = shown(args.system, loaded.source) if args.system is not None else loaded.source
+    if args.json:
+        print_json(explanation_json(explanation, loaded.source))
+    else:
+        print(explanation_text(explanation, source))
+    return ExitCode.OK
+
+
 def _planned(pipeline) -> str:
     """What HIRR's planner has done so far, for a progress bar's note."""
     stats = pipeline.planner.stats

@@ -253,6 +253,30 @@ class ScenarioSystem:
             return sum(values, Fraction(0)) / len(values)
         return sum((d.weights[h] * v for h, v in zip(d.humans, values)), Fraction(0))
 
+    def des_rules(self, state: Atoms) -> tuple[str, ...]:
+        """The Des rules that give ``state`` its Des (``proactive explain``): the first
+        that holds (``first``), one with the lowest value (``min``), every one that
+        holds (``product``); ``default`` when none holds, ``table`` for a table value;
+        with a fused Des each human's, as ``human: rule``."""
+        d = self.scenario.desirability
+        name = self._names.get(state)
+        if name is not None and name in d.table:
+            return ("table",)
+        if d.fuse is None:
+            return self._deciding(state, None)
+        return tuple(f"{h}: {rule}" for h in d.humans for rule in self._deciding(state, h))
+
+    def _deciding(self, state: Atoms, human: str | None) -> tuple[str, ...]:
+        d = self.scenario.desirability
+        holding = [r for r in d.rules if (r.human is None or r.human == human) and r.condition.holds(state)]
+        if not holding:
+            return ("default",)
+        if d.combine == "first":
+            return (holding[0].name,)
+        if d.combine == "min":
+            return (min(holding, key=lambda r: r.value).name,)
+        return tuple(r.name for r in holding)
+
     def _combined(self, state: Atoms, human: str | None) -> Fraction:
         """The rules that hold (everyone's, and ``human``'s), combined."""
         d = self.scenario.desirability
