@@ -117,11 +117,20 @@ def cmd_explain(args: argparse.Namespace) -> int:
                                 evaluation, lookahead)
             change = None
         explanation = explain(loaded.system, decision, conventions, change=change)
+        intervals = None
+        if args.sensitivity:
+            if loaded.scenario is None:
+                raise InputError(loaded.source, "--sensitivity", "sensitivity varies a scenario's Des rules, e and K: "
+                                                                 "give a scenario directory")
+            from ..pipeline.sensitivity import sensitivity
+
+            progress.working_on(f"sensitivity at {state_name}")
+            intervals = sensitivity(pipeline, decision, mode, lookahead)
     source = shown(args.system, loaded.source) if args.system is not None else loaded.source
     if args.json:
-        print_json(explanation_json(explanation, loaded.source))
+        print_json(explanation_json(explanation, loaded.source, intervals))
     else:
-        print(explanation_text(explanation, source))
+        print(explanation_text(explanation, source, intervals))
     return ExitCode.OK
 
 

@@ -49,7 +49,8 @@ EXAMPLES = {
         "proactive check hiking --all --checker explicit",
     ],
     "scenarios": ["proactive scenarios", "proactive scenarios --json"],
-    "explain": ["proactive explain hiking --state s2.0", "proactive explain hiking --state s1.0 --mode early --json"],
+    "explain": ["proactive explain hiking --state s2.0", "proactive explain hiking --state s1.0 --mode early --json",
+                "proactive explain hiking-dirty-dishes --state s1.0 --sensitivity"],
     "prove": ["proactive prove --theorem k-zero-is-opp0", "proactive prove --theorem desirable-state-in-equilibrium --json"],
 }
 """The examples shown by each subcommand's --help (a test runs every one; ``# exit N``

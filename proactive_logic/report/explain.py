@@ -9,15 +9,51 @@ from .decisions import opportunity_json
 from .table import fill
 
 
-def explanation_json(e: Explanation, source: str) -> dict:
+def _decision_json(d):
+    if d is None or d == "none":
+        return d
+    return opportunity_json(d, True)
+
+
+def interval_json(i) -> dict:
+    bound = (lambda v: None if v is None else (v if isinstance(v, int) else format_degree(v)))
+    return {"parameter": i.parameter, "value": bound(i.value), "low": bound(i.low), "low_included": i.low_included,
+            "high": bound(i.high), "high_included": i.high_included, "below": _decision_json(i.below),
+            "above": _decision_json(i.above), "note": i.note or None}
+
+
+def _decision_text(d) -> str:
+    if d == "none":
+        return "nothing chosen"
+    return f"Opp_{d.kind}({d.action}, s, {d.k}) = {format_decimal(d.degree)}"
+
+
+def interval_line(i) -> str:
+    show = (lambda v: str(v) if isinstance(v, int) else format_degree(v))
+    left = f"{'[' if i.low_included else '('}{show(i.low)}"
+    right = "∞)" if i.high is None else f"{show(i.high)}{']' if i.high_included else ')'}"
+    ends = []
+    if i.below is not None:
+        ends.append(f"below: {_decision_text(i.below)}")
+    if i.above is not None:
+        ends.append(f"above: {_decision_text(i.above)}")
+    note = f"; {i.note}" if i.note else ""
+    return f"  {i.parameter} = {show(i.value)}: the same choice in {left}, {right}" + \
+        (f" ({'; '.join(ends)}{note})" if ends or note else "")
+
+
+def explanation_json(e: Explanation, source: str, intervals=None) -> dict:
     def one(found):
         if found is None:
             return None
         o, term = found
         return {**opportunity_json(o, True), "benefit": format_degree(o.benefit), "derivation": term.to_json()}
 
-    return {"source": source, "state": e.state, "mode": e.mode, "lookahead": e.lookahead, "eq": format_degree(e.eq),
-            "chosen": one(e.chosen), "runner_up": one(e.runner_up)}
+    out = {"source": source, "state": e.state, "mode": e.mode, "lookahead": e.lookahead, "eq": format_degree(e.eq),
+           "chosen": one(e.chosen), "runner_up": one(e.runner_up)}
+    if intervals is not None:
+        out["sensitivity"] = [interval_json(i) for i in intervals]
+    return out
 
 
 def _head(o: Opportunity) -> str:
@@ -38,7 +74,7 @@ def _lines(term: Term, depth: int, out: list[str]) -> None:
         _lines(child, depth + 1, out)
 
 
-def explanation_text(e: Explanation, source: str) -> str:
+def explanation_text(e: Explanation, source: str, intervals=None) -> str:
     out = [fill(f"{source}: state {e.state}, mode {e.mode}, K = {e.lookahead}, Eq = {format_decimal(e.eq)}")]
     for title, found in (("chosen", e.chosen), ("runner-up (the best opportunity of another action)", e.runner_up)):
         if found is None:
@@ -47,4 +83,7 @@ def explanation_text(e: Explanation, source: str) -> str:
         o, term = found
         out.append(f"{title}: {_head(o)}")
         _lines(term, 1, out)
+    if intervals is not None:
+        out.append("sensitivity (each value alone, the others fixed; exact ends, replayed by the pipeline):")
+        out.extend(fill(interval_line(i), indent="    ") for i in intervals)
     return "\n".join(out)
