@@ -135,9 +135,9 @@ def cmd_explain(args: argparse.Namespace) -> int:
 
 
 def _planned(pipeline) -> str:
-    """What HIRR's planner has done so far, for a progress bar's note."""
-    stats = pipeline.planner.stats
-    return f" ({count(stats.queries, 'plan')} computed, {stats.seconds:.1f} s planning)" if stats.queries else ""
+    """What HIRR's planners (one per human, with several) have done so far, for a progress bar's note."""
+    plans = pipeline.plans_computed
+    return f" ({count(plans, 'plan')} computed, {pipeline.planning_seconds:.1f} s planning)" if plans else ""
 
 
 def cmd_recognize(args: argparse.Namespace) -> int:

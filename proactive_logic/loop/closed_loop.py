@@ -147,7 +147,6 @@ class ClosedLoop:
             decision = self.pipeline.decide(state, policy.name.mode, K)
         # Eq(s, K) is EqM's: the integrated decision has already evaluated it
         evaluation = decision.eqm if decision is not None and decision.eqm is not None else self.engine.evaluate(state, K)
-        intention = None
         chosen: Opportunity | None = None
         words = "no robot" if policy.name == "none" else "nothing inferred"
         communication = False

@@ -120,8 +120,10 @@ class Deriver:
                                   [self.des(x, True) for x in future], kind == 5, sup if kind == 5 else inf)
             parts = (undes, self.bnf(a, s, k))
             head = f"Opp_{kind}({a}, {name}, {k}) = min({'max' if kind == 5 else 'min'}_{{s' in F^k(s)}} (1 - Des(s')), Bnf(a, s, k))"
-        term = Term(head, min(p.value for p in parts), None, (), parts) if kind != 3 and kind != 4 else \
-            Term(head, parts[0].value, parts[0].witness, parts[0].des_rules, parts)
+        if kind in (3, 4):      # one extreme over the future: its witness is the term's
+            term = Term(head, parts[0].value, parts[0].witness, parts[0].des_rules, parts)
+        else:
+            term = Term(head, min(p.value for p in parts), None, (), parts)
         if term.value != o.degree:
             raise AssertionError(f"explain: {head} derived as {term.value}, the engine says {o.degree}")
         return term
