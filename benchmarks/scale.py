@@ -8,7 +8,8 @@
 2. ``opps --state s0`` with ``--engine asp --asp-encoding factored`` beside
    ``--engine reference`` on the same scenarios (N = 10, 20);
 3. start-up: each command on ``examples/hiking`` beside the same command on
-   its exported JSON, and ``proactive run`` (all modes) beside the baseline
+   its exported JSON (``export --slice`` for the questions at the named
+   states, the whole export for the closed loop), and ``proactive run`` (all modes) beside the baseline
    revision; the scenario with the PDDL cache warm (a first run fills it,
    not timed) and off (``PROACTIVE_CACHE_DIR=off``).
 
@@ -128,9 +129,12 @@ def section_factored(args, tmp):
 
 def section_startup(args, tmp, base):
     print(f"\n3. start-up, medians of {args.runs}")
-    exported = tmp / "hiking.json"
-    subprocess.run([sys.executable, "-m", "proactive_logic", "export", str(HIKING), "-o", str(exported)],
-                   env=dict(os.environ, PYTHONPATH=str(ROOT)), check=True, capture_output=True)
+    # the questions at the named states against the slice made for them; the closed loop against the
+    # whole export (a loop leaves any slice, and is refused there)
+    sliced, whole = tmp / "hiking-slice.json", tmp / "hiking.json"
+    for target, extra in ((sliced, ["--slice"]), (whole, [])):
+        subprocess.run([sys.executable, "-m", "proactive_logic", "export", str(HIKING), *extra, "-o", str(target)],
+                       env=dict(os.environ, PYTHONPATH=str(ROOT)), check=True, capture_output=True)
     cache = {"PROACTIVE_CACHE_DIR": str(tmp / "cache")}
     pairs = [
         ("opps --state s2.0", ["opps", "{}", "--state", "s2.0"]),
@@ -142,6 +146,7 @@ def section_startup(args, tmp, base):
     run(["opps", str(HIKING), "--state", "s0"], args.cap, cache)      # fills the cache
     for label, template in pairs:
         scenario = [str(HIKING) if a == "{}" else a for a in template]
+        exported = whole if template[0] == "check" else sliced
         explicit = [str(exported) if a == "{}" else a for a in template]
         a, _ = measure(scenario, args.runs, args.cap, cache)
         c, _ = measure(scenario, args.runs, args.cap, {"PROACTIVE_CACHE_DIR": "off"})

@@ -47,3 +47,16 @@ def _temporary_files_of_the_test(tmp_path_factory, monkeypatch):
     """What a command makes in the temporary directory (``prove``'s directory of
     its own, say) goes to a directory of the test's, removed with pytest's."""
     monkeypatch.setattr(tempfile, "tempdir", str(tmp_path_factory.mktemp("tmp")))
+
+
+def processes_marked(mark: str) -> list[int]:
+    """The processes whose environment carries ``mark`` (the command's and all it started)."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                if mark.encode() in (entry / "environ").read_bytes():
+                    found.append(int(entry.name))
+            except OSError:
+                pass
+    return found

@@ -67,7 +67,7 @@ def test_the_early_mode_says_where_des_i_changes(capsys):
 
 def test_an_explicit_system_has_eqm_only(tmp_path, capsys):
     target = tmp_path / "hiking.json"
-    assert main(["export", str(EXAMPLES / "hiking"), "-o", str(target)]) == 0
+    assert main(["export", str(EXAMPLES / "hiking"), "--slice", "-o", str(target)]) == 0
     assert main(["explain", str(target), "--state", "s2.0"]) == 0
     assert "Opp_5(warn, s2.0, 2)" in capsys.readouterr().out
     assert main(["explain", str(target), "--state", "s2.0", "--mode", "hirr"]) == 2

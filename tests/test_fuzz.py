@@ -90,7 +90,7 @@ def fuzz(kind: str):
 def workspace(tmp_path_factory):
     root = tmp_path_factory.mktemp("fuzz")
     shutil.copytree(HIKING, root / "hiking")
-    assert main(["export", str(HIKING), "-o", str(root / "hiking.json")]) == 0
+    assert main(["export", str(HIKING), "--slice", "-o", str(root / "hiking.json")]) == 0
     (root / "goals.txt").write_text("(gathered hat)\n(and (gathered dog) (outside user))\n(not (breakfast user))\n")
     trace = root / "trace.json"
     assert main(["check", str(HIKING), "--policy", "eqm", "--property", "G !outside(user)", "--trace-out", str(trace)]) == 1

@@ -74,7 +74,7 @@ def test_sensitivity_json(capsys):
     assert main(["explain", str(EXAMPLES / "hiking"), "--state", "s1.0", "--sensitivity", "--json"]) == 0
     found = {i["parameter"]: i for i in json.loads(capsys.readouterr().out)["sensitivity"]}
     assert found["desirability.rule.dirty_dishes.des"] == {
-        "parameter": "desirability.rule.dirty_dishes.des", "value": "0.6", "low": "0.5", "low_included": False,
+        "parameter": "desirability.rule.dirty_dishes.des", "value": "3/5", "low": "1/2", "low_included": False,
         "high": "1", "high_included": True, "below": {"source": "eqm", "type": 0, "action": "clean", "k": 0,
                                                         "degree": "0.5"}, "above": None, "note": None}
     assert found["lookahead"]["low"] == 0 and found["lookahead"]["high"] == 2 and found["lookahead"]["above"]["action"] == "warn"
@@ -82,7 +82,7 @@ def test_sensitivity_json(capsys):
 
 def test_sensitivity_needs_a_scenario(tmp_path, capsys):
     target = tmp_path / "h.json"
-    assert main(["export", str(EXAMPLES / "hiking"), "-o", str(target)]) == 0
+    assert main(["export", str(EXAMPLES / "hiking"), "--slice", "-o", str(target)]) == 0
     capsys.readouterr()
     assert main(["explain", str(target), "--state", "s2.0", "--sensitivity"]) == 2
     assert capsys.readouterr().err.count("\n") == 1

@@ -20,6 +20,8 @@ from pathlib import Path
 
 import pytest
 
+from conftest import processes_marked
+
 from proactive_logic.errors import SolverError
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -148,19 +150,6 @@ def test_a_clingo_search_is_interrupted_at_once():
 
 
 # -- the installed command -----------------------------------------------------------------------
-def _processes_marked(mark: str) -> list[int]:
-    """The processes whose environment carries ``mark`` (the command's and all it started)."""
-    found = []
-    for entry in Path("/proc").iterdir():
-        if entry.name.isdigit():
-            try:
-                if mark.encode() in (entry / "environ").read_bytes():
-                    found.append(int(entry.name))
-            except OSError:
-                pass
-    return found
-
-
 def _signalled(tmp_path: Path, argv: list[str], sig: int, after: float) -> tuple[int, str, float, list[int]]:
     """Run ``proactive argv``, send ``sig`` after ``after`` s; its exit code, standard
     error, the seconds from the signal to its end, and the processes it left behind."""
@@ -179,7 +168,7 @@ def _signalled(tmp_path: Path, argv: list[str], sig: int, after: float) -> tuple
     _, err = process.communicate(timeout=60)
     seconds = time.perf_counter() - sent
     time.sleep(0.2)
-    left = _processes_marked(mark)
+    left = processes_marked(mark)
     for pid in left:
         os.kill(pid, signal.SIGKILL)
     assert not list(temporary.iterdir()), "a temporary file was left behind"

@@ -9,10 +9,10 @@ from .. import __version__
 from ..model.conventions import MAX_LENGTH
 from ..pipeline.decision import MODES
 from ..vocabulary import AspEncoding, Checker, EngineName, Mode, PictureFormat, PolicyName, RecognitionMethod, words
-from . import check, commands
+from . import check, commands, systems
 from .options import (
     EXIT_CODES_HELP, Parser, bounded, conventions_option, engine_and_json, engine_options, json_option, lookahead_option,
-    planner_options, positive, rational, scenario_argument, solver_timeout_option, start_option, subcommand, system_argument,
+    planner_options, positive, rational, scenario_argument, set_option, solver_timeout_option, start_option, subcommand, system_argument,
 )
 
 
@@ -26,7 +26,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"proactive-logic {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     for add in (_opps, _run, _explain, _recognize, _reproduce, _crosscheck, _check, _graph, _export_facts, _prove,
-                _export, _scenarios):
+                _export, _scenarios, _sweep, _synthesize):
         add(sub)
     return parser
 
@@ -41,7 +41,7 @@ def _opps(sub) -> None:
     which.add_argument("--all-states", action="store_true", help="every state (a scenario's named states)")
     lookahead_option(p)
     engine_and_json(p)
-    p.set_defaults(func=commands.cmd_opps)
+    p.set_defaults(func=systems.cmd_opps)
 
 
 def _run(sub) -> None:
@@ -51,6 +51,7 @@ def _run(sub) -> None:
     p.add_argument("--mode", choices=MODES, help="which proactive system to run (default: the paper's three, hirr, eqm and integrated; early is early integration, docs/early-integration.md)")
     p.add_argument("--run", metavar="LABEL", help="which observed run (default: the mode's run, else the first)")
     lookahead_option(p)
+    set_option(p)
     engine_and_json(p)
     planner_options(p)
     p.set_defaults(func=commands.cmd_run)
@@ -123,6 +124,7 @@ def _check(sub) -> None:
                         "acyclic; --horizon is the old spelling)")
     lookahead_option(p, help="EqM's look-ahead K (default: the scenario's)", old_spelling=False)
     start_option(p)
+    set_option(p)
     p.add_argument("--checker", choices=tuple(Checker), default=Checker.ASP,
                    help="asp: clingo, incremental (default); explicit: the Python checker")
     p.add_argument("--trace-out", metavar="FILE", help="write the counterexample as JSON (proactive-logic/trace@1)")
@@ -188,18 +190,38 @@ def _prove(sub) -> None:
                    help="where counterexamples (.json), unknown queries (.smt2) and the unbounded "
                         "proofs' queries and answers (unbounded/) go (default: a new temporary directory, "
                         "named in the answer)")
+    p.add_argument("--sweep", action="store_true",
+                   help="prove the bounded theorems as cells on Dask, one per theorem, with the same outcomes "
+                        "(--workers or --scheduler imply it; docs/sweep.md)")
+    from .sweep import cluster_options
+
+    cluster_options(p)
     solver_timeout_option(p)
     json_option(p)
     p.set_defaults(func=commands.cmd_prove)
 
 
 def _export(sub) -> None:
-    p = subcommand(sub, "export", "write a scenario's compiled system as explicit-system JSON",
-                   "Write the states EqM needs at the scenario's named states (look-ahead K) as explicit-system JSON.")
+    from ..model.slice import MAX_EXPORT_STATES
+
+    p = subcommand(sub, "export", "write a scenario's system, or the slice EqM needs at some states, as explicit-system JSON",
+                   "Write every state reachable from the scenario's initial and named states, by the free-run and "
+                   "every robot action, each with its successors and its actions' results, as explicit-system JSON: "
+                   "every question asked of the file has the scenario's answer. With --slice, only what EqM needs at "
+                   "the named states (or at --state) with look-ahead K, marked as a slice: a question about a state "
+                   "whose answer needs what the slice left out is refused. docs/scenario-format.md")
     p.add_argument("scenario", metavar="SCENARIO", help="scenario directory or built-in scenario name")
     p.add_argument("-o", "--output", required=True, metavar="FILE", help="output file ('-' for standard output)")
-    lookahead_option(p)
-    p.set_defaults(func=commands.cmd_export)
+    lookahead_option(p, help="EqM's look-ahead K, written in the file; with --slice the K the slice is made for "
+                             "(default: the scenario's)")
+    p.add_argument("--slice", action="store_true",
+                   help="write only the part EqM needs at the named states (or at --state) with look-ahead K")
+    p.add_argument("--state", action="append", metavar="S",
+                   help="with --slice: a state to slice at, by name (u1, u2, ... as the whole export names them, "
+                        "or {atoms}); repeatable (default: every named state)")
+    p.add_argument("--max-states", type=positive, metavar="N",
+                   help=f"refuse a whole system of more than N states (default: {MAX_EXPORT_STATES:,})")
+    p.set_defaults(func=systems.cmd_export)
 
 
 def _explain(sub) -> None:
@@ -215,10 +237,42 @@ def _explain(sub) -> None:
                    help="also, for each Des rule that can matter, the effect e and K: the exact interval of values "
                         "in which the decision stays, and the decision beyond each end (scenarios)")
     lookahead_option(p)
+    set_option(p)
     conventions_option(p)
     planner_options(p)
     json_option(p)
     p.set_defaults(func=commands.cmd_explain)
+
+
+def _synthesize(sub) -> None:
+    from . import synthesize
+
+    p = subcommand(sub, "synthesize", "values of Des rules (and e) for which a property holds on every trace",
+                   "Counterexample-guided: z3 proposes values in the ranges, the closed loop is checked with them, "
+                   "and the region of values with the same choices is kept (the property holds) or cut (its "
+                   "counterexample stays one); until every value is decided. Gives a witness, re-checked by "
+                   "proactive check, and the holding region as exact boxes (or as cells, when a boundary compares "
+                   "two varied values), or proves that no value in the ranges works. docs/sensitivity.md.")
+    scenario_argument(p)
+    p.add_argument("--property", required=True, metavar="FORMULA", help="the LTLf property (docs/properties.md)")
+    p.add_argument("--policy", required=True, choices=tuple(PolicyName), help="whose closed loop")
+    p.add_argument("--vary", required=True, action="append", metavar="RULE[,RULE...]",
+                   help="the Des rules to vary, by name (e: HIRR's effect); repeatable")
+    p.add_argument("--range", action="append", default=[], metavar="RULE=LO..HI",
+                   help="the values a varied rule may take, exact (default: 0..1)")
+    p.add_argument("-H", "--length", dest="length", type=bounded(MAX_LENGTH), metavar="H",
+                   help="traces of at most H steps (default: to the end of the free-run)")
+    lookahead_option(p, help="EqM's look-ahead K (default: the scenario's)", old_spelling=False)
+    start_option(p)
+    p.add_argument("--checker", choices=tuple(Checker), default=Checker.ASP,
+                   help="asp (default) or explicit; the witness is re-checked with the other")
+    p.add_argument("--max-checks", type=positive, default=200, metavar="N",
+                   help="at most N closed-loop checks (default: 200); an answer cut short says so")
+    conventions_option(p)
+    solver_timeout_option(p)
+    planner_options(p)
+    json_option(p)
+    p.set_defaults(func=synthesize.cmd_synthesize)
 
 
 def _scenarios(sub) -> None:
@@ -228,3 +282,34 @@ def _scenarios(sub) -> None:
                    "breakfast/domain.pddl) unless a file or directory of that name exists here.")
     json_option(p)
     p.set_defaults(func=commands.cmd_scenarios)
+
+
+def _sweep(sub) -> None:
+    from . import sweep
+
+    p = subcommand(sub, "sweep", "run or check for every cell of a parameter grid, on Dask, with a heat-map",
+                   "For every combination of the --grid values (Des rules by name, HIRR's effect e, the look-ahead "
+                   "K): the choice of the policy's mode at each state of the scenario's observed run, or with "
+                   "--property the verdict on the closed loop. Cells run on Dask (an embedded LocalCluster, or "
+                   "--scheduler); the table does not depend on the workers. docs/sweep.md")
+    scenario_argument(p)
+    p.add_argument("--grid", action="append", required=True, metavar="SPEC",
+                   help="NAME=LO..HI/N (N steps), K=LO..HI or NAME=V1,V2,...; repeat for more axes "
+                        "(NAME: a Des rule, e or K)")
+    p.add_argument("--policy", choices=tuple(PolicyName),
+                   help="whose choices or loop (default: integrated when the scenario has goals, else eqm)")
+    p.add_argument("--property", metavar="FORMULA", help="check this LTLf formula in every cell (as proactive check)")
+    p.add_argument("--run", metavar="LABEL", help="without --property: which observed run (default: the mode's, else the first)")
+    p.add_argument("-H", "--length", dest="length", type=bounded(MAX_LENGTH), metavar="H",
+                   help="with --property: traces of at most H steps (default: to the end of the free-run)")
+    p.add_argument("--state", metavar="S", help="with --property the start state (default: the initial one); "
+                                                "else the one state whose choice is swept")
+    p.add_argument("--checker", choices=tuple(Checker), help="with --property: asp (default) or explicit")
+    sweep.cluster_options(p)
+    p.add_argument("-o", "--output", metavar="FILE", help="write the table as FILE.csv or FILE.json "
+                                                         "(default: print a text table)")
+    p.add_argument("--picture", metavar="FILE", help="draw the heat-map as FILE.svg or FILE.png (one or two parameters)")
+    solver_timeout_option(p)
+    planner_options(p)
+    json_option(p)
+    p.set_defaults(func=sweep.cmd_sweep)

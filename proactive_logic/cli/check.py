@@ -22,7 +22,7 @@ from ..report.table import fill, render, with_legend
 from ..report.table import verdict as as_expected
 from ..scenario.loading import Loaded, load
 from ..vocabulary import count
-from .common import answer, hint_path, shown, conventions_of, engine_of, pipeline_of, print_json, start_of, write_output
+from .common import answer, hint_path, shown, conventions_of, with_settings, engine_of, pipeline_of, print_json, start_of, write_output
 
 
 @dataclass(frozen=True)
@@ -50,7 +50,7 @@ class Loops:
 
 
 def cmd_check(args: argparse.Namespace) -> int:
-    loaded = load(args.system if args.system is not None else builtin_scenario())
+    loaded = with_settings(load(args.system if args.system is not None else builtin_scenario()), args)
     for option, value in (("--trace-out", args.trace_out), ("--facts-out", args.facts_out), ("--lookahead", args.lookahead),
                           ("--length", args.length), ("--state", args.state)):
         if value is not None and args.all:

@@ -5,58 +5,34 @@ arguments name, call the layer that does the work and print with
 from __future__ import annotations
 
 import argparse
-import json
 import shlex
 import shutil
 import sys
 import tempfile
 from pathlib import Path
 
-from ..engines.protocol import make_engine, prepare, supports
+from ..engines.protocol import make_engine, supports
 from ..errors import ExitCode, InputError, one_line
 from ..hirr.files import recognize_files
-from ..io.explicit_json import dumps_explicit_system
 from ..io.files import check_writable, output_directory, write_atomically
 from ..io.resources import builtin_examples, builtin_scenario, encoding, resolve
+from ..model.slice import ExplicitSlice
 from ..pipeline.decision import PAPER_MODES, Pipeline
 from ..pipeline.early import lookahead_words
 from ..progress import Progress
 from ..report.recognition import recognition_lines
-from ..report.decisions import decision_table, evaluation_json, evaluation_table, reproduction_table, step_json
+from ..report.decisions import decision_table, reproduction_table, step_json
 from ..report.table import fill, render
 from ..scenario.loading import load, load_scenario
 from ..scenario.system import ScenarioSystem
 from ..verify.crosscheck import crosscheck, crosscheck_early
 from ..verify.reproduce import TABLES, reproduce
 from ..vocabulary import CROSSCHECK_ENGINES, AspEncoding, EngineName, Mode, PictureFormat, RecognitionMethod, count, words
-from .common import answer, hint_path, shown, conventions_of, engine_of, lookahead_of, pipeline_of, print_json, start_of, write_output
-
-
-def cmd_opps(args: argparse.Namespace) -> int:
-    loaded = load(args.system)
-    lookahead = lookahead_of(loaded, args)
-    engine = engine_of(loaded, args)
-    states = loaded.all_states() if args.all_states else [loaded.state(start_of(loaded, args))]
-    with Progress(len(states) + 1, "opps") as progress:
-        progress.working_on(f"preparing {count(len(states), 'state')} ({engine.name})")
-        prepare(engine, states, lookahead)
-        progress.advance()
-        evaluations = []
-        for s in Progress.each_of(progress, states, lambda s: f"evaluating {loaded.system.label(s)}"):
-            evaluations.append(engine.evaluate(s, lookahead))
-        progress.working_on("writing the answer")
-        if args.json:
-            objects = [evaluation_json(loaded.system, ev, engine.name) for ev in evaluations]
-            text = json.dumps({"states": objects} if args.all_states else objects[0], indent=2)
-        else:
-            text = (fill(f"{shown(args.system, loaded.source)}: K = {lookahead}, engine {engine.name}") + "\n"
-                    + evaluation_table(loaded, [(loaded.system.label(ev.state), ev) for ev in evaluations]))
-    print(text)
-    return ExitCode.OK
+from .common import answer, hint_path, inside_slice, slice_states, shown, conventions_of, with_settings, lookahead_of, pipeline_of, print_json, start_of, write_output
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    loaded = load_scenario(args.scenario)
+    loaded = with_settings(load_scenario(args.scenario), args)
     scenario = loaded.scenario
     assert scenario is not None
     lookahead = lookahead_of(loaded, args)
@@ -93,10 +69,11 @@ def cmd_explain(args: argparse.Namespace) -> int:
     from ..pipeline.explain import explain
     from ..report.explain import explanation_json, explanation_text
 
-    loaded = load(args.system if args.system is not None else builtin_scenario())
+    loaded = with_settings(load(args.system if args.system is not None else builtin_scenario()), args)
     lookahead = lookahead_of(loaded, args)
     state_name = start_of(loaded, args)
     state = loaded.state(state_name)
+    inside_slice(loaded, [state], lookahead, "--state")
     conventions = conventions_of(args)
     mode = Mode(args.mode) if args.mode else (Mode.INTEGRATED if loaded.scenario is not None else Mode.EQM)
     if loaded.scenario is None and mode is not Mode.EQM:
@@ -176,7 +153,8 @@ def cmd_crosscheck(args: argparse.Namespace) -> int:
         refused = supports(EngineName(n), loaded.system) if n in tuple(EngineName) else None
         if refused is not None:
             raise InputError(None, "--engines", refused)
-    states = loaded.all_states()
+    states = slice_states(loaded) or loaded.all_states()
+    inside_slice(loaded, states, lookahead, "-K")
     early = args.mode == Mode.EARLY
     if early:
         if loaded.scenario is None:
@@ -223,8 +201,11 @@ def cmd_graph(args: argparse.Namespace) -> int:
         raise InputError(None, "--trace", "draw either an observed run (--run) or a trace (--trace), not both")
     if args.state and (args.run or args.trace):
         raise InputError(None, "--state", "a run or a trace starts where it starts; --state is for the free-run alone")
-    check_writable(args.output)
     loaded = load(args.system if args.system is not None else builtin_scenario())
+    if isinstance(loaded.system, ExplicitSlice) and any(loaded.system.slice.cut_free_run(n) for n in loaded.system.slice.cut):
+        raise InputError(loaded.source, None, "a slice (proactive export --slice) leaves out the free-run of some "
+                                              "states, so its picture would miss transitions; export the whole system")
+    check_writable(args.output)
     system = loaded.system
     name = loaded.scenario.name if loaded.scenario else Path(loaded.source).stem
     overlay, overlay_title = [], None
@@ -308,9 +289,9 @@ def _facts(loaded, args: argparse.Namespace, lookahead: int) -> tuple[str, str]:
 def cmd_prove(args: argparse.Namespace) -> int:
     from ..report.proofs import proof_table, recheck_table
     from ..verify.catalogue import CATALOGUE
-    from ..verify.prover import run_theorem
     from ..verify.unbounded_catalogue import UNBOUNDED
     from ..verify.unbounded_prover import UnboundedRecord, recheck, run_unbounded, store
+    from .sweep import bounded_records
 
     if args.recheck:
         rows = recheck(Path(args.recheck), args.solver_timeout)
@@ -344,10 +325,7 @@ def cmd_prove(args: argparse.Namespace) -> int:
                 progress.working_on(f"{u.name} (unbounded)")
                 records.append(run_unbounded(u, out, args.solver_timeout))
                 progress.advance()
-            for t in bounded:
-                progress.working_on(t.name)
-                records.append(run_theorem(t, args.bound, args.lookahead, out, args.solver_timeout))
-                progress.advance()
+            records.extend(bounded_records(bounded, args, out, progress))  # one by one, or on Dask (--sweep)
         if unbounded:
             store(out, [r for r in records if isinstance(r, UnboundedRecord)])
     except BaseException:  # an error or a signal: the answer names no directory, so none is left behind
@@ -366,18 +344,6 @@ def cmd_prove(args: argparse.Namespace) -> int:
                                                                    f"{out / 'unbounded'}")] if unbounded else []),
                            f"{count(len(records), 'theorem')}, {'all as expected' if ok else 'NOT ALL AS EXPECTED'}"],
                   ok)
-
-
-def cmd_export(args: argparse.Namespace) -> int:
-    loaded = load_scenario(args.scenario)
-    system = loaded.system
-    assert isinstance(system, ScenarioSystem)
-    lookahead = lookahead_of(loaded, args)
-    with Progress(1, "export") as progress:
-        progress.working_on(f"the states EqM needs at the named states, K = {lookahead}")
-        text = dumps_explicit_system(system.named_slice(None, lookahead))
-    write_output(args.output, text)
-    return ExitCode.OK
 
 
 def cmd_scenarios(args: argparse.Namespace) -> int:

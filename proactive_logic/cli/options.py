@@ -35,7 +35,9 @@ EXAMPLES = {
     "crosscheck": ["proactive crosscheck hiking", "proactive crosscheck hiking --engines reference,smt --json"],
     "export-facts": ["proactive export-facts hiking -o hiking-facts.lp",
                      "proactive export-facts hiking --encoding factored --state s2.0 -o s20.lp"],
-    "export": ["proactive export hiking -o hiking.json"],
+    "export": ["proactive export hiking -o hiking.json",
+               "proactive export hiking --slice -K 1 -o hiking-slice.json",
+               "proactive export hiking --slice --state s2.0 --state u136 -o two.json"],
     "graph": [
         "proactive graph -o hiking.svg",
         "proactive graph hiking --run table4 -o table4.png",
@@ -49,9 +51,16 @@ EXAMPLES = {
         "proactive check hiking --all --checker explicit",
     ],
     "scenarios": ["proactive scenarios", "proactive scenarios --json"],
+    "synthesize": ["proactive synthesize hiking --policy integrated --property "
+                   "'G (dishes_dirty & intends(hiking) -> did(clean))' --vary dirty_dishes",
+                   "proactive synthesize hiking --policy eqm --property 'G des >= 0.5' --vary outdoors_in_hail "
+                   "--json   # exit 1"],
     "explain": ["proactive explain hiking --state s2.0", "proactive explain hiking --state s1.0 --mode early --json",
                 "proactive explain hiking-dirty-dishes --state s1.0 --sensitivity"],
     "prove": ["proactive prove --theorem k-zero-is-opp0", "proactive prove --theorem desirable-state-in-equilibrium --json"],
+    "sweep": ["proactive sweep hiking --grid dirty_dishes=0..1/2/2 --grid K=1..2 --workers 2",
+              "proactive sweep hiking --grid K=0..2 --grid e=1/4,1/2 --policy integrated "
+              "--property '!(!did(warn) U (outside(user) & current_weather(hail)))' --picture warned.svg --json"],
 }
 """The examples shown by each subcommand's --help (a test runs every one; ``# exit N``
 marks an example whose answer is another exit code than 0)."""
@@ -174,6 +183,12 @@ def system_argument(p: argparse.ArgumentParser) -> None:
     p.add_argument("system", metavar="SCENARIO", nargs="?",
                    help="scenario directory, explicit-system JSON or built-in scenario name (default: hiking; "
                         "see proactive scenarios)")
+
+
+def set_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", default=[],
+                   help="change a number of the scenario first: a Des rule's value by the rule's name "
+                        "(dirty_dishes=1/5), HIRR's effect (e=0.4) or the look-ahead (K=1); exact; repeatable")
 
 
 def start_option(p: argparse.ArgumentParser) -> None:

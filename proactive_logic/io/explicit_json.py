@@ -14,6 +14,20 @@ states are identified by their names (two may carry the same atoms); atoms
 and action names are written ``name`` or ``name(arg1,arg2)`` without spaces;
 ``lookahead`` (K) is optional and defaults to 0; files written before it was
 renamed say ``horizon``, which is read the same (both at once is an error).
+
+A slice of a larger system (``proactive export --slice``) says so::
+
+     "slice": {"states": ["s0"], "lookahead": 2,
+               "cut": {"u7": ["actions"], "u9": ["free_run", "actions"]}}
+
+``states`` (at least one) are the states it was made for and ``lookahead``
+the K it was made with (0 to the largest K); ``cut`` (optional, default
+none) marks every state where the file lists less than the system has:
+``free_run``, its successors are not all listed; ``actions``, its actions'
+results are not listed (an action missing there may apply).  At a state
+not marked, the rules above hold.  ``proactive opps`` refuses a state
+whose answer needs what a mark leaves out (``lies outside the exported
+slice``).  Files without ``slice`` are whole systems, as before.
 """
 
 from __future__ import annotations
@@ -26,12 +40,14 @@ from typing import Any
 from ..errors import InputError, ModelError
 from ..exact import format_degree, parse_degree
 from ..model.conventions import MAX_LOOKAHEAD
+from ..model.slice import CUT_PARTS, ExplicitSlice, SliceInfo
 from ..model.system import ExplicitState, ExplicitSystem
 from ..model.atoms import split_atom
 from .files import as_written, old_spelling, read_bytes, write_atomically
 
 FORMAT = "proactive-logic/explicit-system@1"
-_KEYS = {"format", "states", "free_run", "actions", "lookahead", "horizon"}
+_KEYS = {"format", "states", "free_run", "actions", "lookahead", "horizon", "slice"}
+_SLICE_KEYS = ("states", "lookahead", "cut")
 FAST_BYTES = 2_000_000
 """From this size on a file is read by the compact reader (:mod:`.compact_json`)."""
 
@@ -135,9 +151,36 @@ def parse_explicit_system(text: str | bytes, file: str = "<json>", fast: bool | 
         actions[action] = _relation(mapping, file, f"actions.{action}")
     lookahead = _lookahead(data, file)
     try:
+        if "slice" in data:
+            return ExplicitSlice(states, free_run, actions, lookahead, slice=_slice(data["slice"], file))
         return ExplicitSystem(states, free_run, actions, lookahead)
     except ModelError as error:
         raise InputError.from_model(file, error) from None
+
+
+def _slice(raw: Any, file: str) -> SliceInfo:
+    """The ``slice`` object (its names are checked against the states by :class:`ExplicitSlice`)."""
+    body = _object(raw, file, "slice")
+    extra = sorted(set(body) - set(_SLICE_KEYS))
+    if extra:
+        raise InputError(file, f"slice.{extra[0]}", f"unknown key (expected {', '.join(_SLICE_KEYS)})")
+    for key in ("states", "lookahead"):
+        if key not in body:
+            raise InputError(file, "slice", f"missing key {key!r}")
+    roots = _names(body["states"], file, "slice.states")
+    lookahead = _k(body["lookahead"], file, "slice.lookahead")
+    cut = {}
+    for name, parts in _object(body.get("cut", {}), file, "slice.cut").items():
+        listed = _names(parts, file, f"slice.cut.{name}")
+        for i, part in enumerate(listed):
+            if part not in CUT_PARTS:
+                raise InputError(file, f"slice.cut.{name}[{i}]", f"expected {' or '.join(CUT_PARTS)}, got {part!r}")
+        if not listed:
+            raise InputError(file, f"slice.cut.{name}", f"expected some of {', '.join(CUT_PARTS)}, got none")
+        if len(set(listed)) != len(listed):
+            raise InputError(file, f"slice.cut.{name}", "lists a part twice")
+        cut[name] = frozenset(listed)
+    return SliceInfo(tuple(roots), lookahead, cut)
 
 
 def _relation(mapping: Any, file: str, place: str) -> dict[str, frozenset[str]]:
@@ -149,14 +192,18 @@ def _lookahead(data: dict, file: str) -> int:
     """K from the top level's ``lookahead`` (or its old spelling), 0 when absent."""
     key = as_written(data, "lookahead")
     data = old_spelling(data, "lookahead", "", lambda place, problem: InputError(file, place, problem))
-    lookahead_raw = data.get("lookahead", _Number("0"))
-    if not isinstance(lookahead_raw, _Number) or not lookahead_raw.lstrip("-").isdigit():
-        raise InputError(file, key, f"expected a whole number, got {_kind(lookahead_raw)}")
-    lookahead = int(lookahead_raw)
+    return _k(data.get("lookahead", _Number("0")), file, key)
+
+
+def _k(raw: Any, file: str, place: str) -> int:
+    """A look-ahead: a whole number from 0 to :data:`MAX_LOOKAHEAD`."""
+    if not isinstance(raw, _Number) or not raw.lstrip("-").isdigit():
+        raise InputError(file, place, f"expected a whole number, got {_kind(raw)}")
+    lookahead = int(raw)
     if lookahead < 0:
-        raise InputError(file, key, f"must be >= 0, got {lookahead}")
+        raise InputError(file, place, f"must be >= 0, got {lookahead}")
     if lookahead > MAX_LOOKAHEAD:
-        raise InputError(file, key, f"must be at most {MAX_LOOKAHEAD}, got {lookahead}")
+        raise InputError(file, place, f"must be at most {MAX_LOOKAHEAD}, got {lookahead}")
     return lookahead
 
 
@@ -207,8 +254,10 @@ def read_explicit_system(path: Path | str) -> ExplicitSystem:
 
 
 def explicit_system_to_dict(system: ExplicitSystem) -> dict:
+    marked = {"slice": _slice_to_dict(system.slice)} if isinstance(system, ExplicitSlice) else {}
     return {
         "format": FORMAT,
+        **marked,
         "states": {
             name: {"atoms": sorted(state.atoms), "des": format_degree(state.des)}
             for name, state in system.states.items()
@@ -219,8 +268,55 @@ def explicit_system_to_dict(system: ExplicitSystem) -> dict:
     }
 
 
+def _slice_to_dict(info: SliceInfo) -> dict:
+    return {"states": list(info.states), "lookahead": info.lookahead,
+            "cut": {name: [p for p in CUT_PARTS if p in parts] for name, parts in info.cut.items()}}
+
+
 def dumps_explicit_system(system: ExplicitSystem) -> str:
-    return json.dumps(explicit_system_to_dict(system), indent=1) + "\n"
+    """The JSON text of ``system``: one line per state, per free-run entry and
+    per action's entry, so that a whole system's file stays a few bytes a
+    name and can be read (and compared) line by line."""
+    data = explicit_system_to_dict(system)
+    q = _Quoted()
+    lines = ["{", f' "format": {q(data["format"])},']
+    if "slice" in data:
+        info = data["slice"]
+        lines.append(f' "slice": {{"states": {q.names(info["states"])}, "lookahead": {info["lookahead"]}, "cut": '
+                     f'{_members(info["cut"], 1, q.names)}}},')
+    lines.append(f' "states": {_members(data["states"], 1, q.state)},')
+    lines.append(f' "free_run": {_members(data["free_run"], 1, q.names)},')
+    actions = ",\n".join(f"  {q(a)}: {_members(m, 2, q.names)}" for a, m in data["actions"].items())
+    lines.append(f' "actions": {{\n{actions}\n }},' if actions else ' "actions": {},')
+    lines.append(f' "lookahead": {data["lookahead"]}')
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+class _Quoted(dict):
+    """JSON strings, each quoted once (a name recurs in every edge that reaches it)."""
+
+    def __missing__(self, text: str) -> str:
+        quoted = self[text] = json.dumps(text)
+        return quoted
+
+    def __call__(self, text: str) -> str:
+        return self[text]
+
+    def names(self, names: list[str]) -> str:
+        return "[" + ", ".join(map(self.__getitem__, names)) + "]"
+
+    def state(self, body: dict) -> str:
+        return f'{{"atoms": {self.names(body["atoms"])}, "des": {self[body["des"]]}}}'
+
+
+def _members(members: dict, depth: int, value) -> str:
+    """The value of a key indented ``depth`` spaces: an object with a member a line."""
+    if not members:
+        return "{}"
+    pad = " " * (depth + 1)
+    body = ",\n".join(f"{pad}{json.dumps(k)}: {value(v)}" for k, v in members.items())
+    return f"{{\n{body}\n{pad[1:]}}}"
 
 
 def write_explicit_system(system: ExplicitSystem, path: Path | str) -> None:

@@ -48,6 +48,7 @@ from ..engines.reference import ReferenceEngine
 from ..engines.vector import VectorEngine
 from ..errors import InputError, ModelError
 from ..ltlf.semantics import Observation
+from ..model.slice import ExplicitSlice, outside_slice
 from ..model.system import DynamicSystem, StateKey
 from ..model.atoms import names_action
 from ..vocabulary import PolicyName, RecognitionMethod, words
@@ -133,6 +134,9 @@ class ClosedLoop:
     def turn(self, state: StateKey) -> Turn:
         found = self._turns.get(state)
         if found is None:
+            if outside_slice(self.system, state, self.policy.lookahead):
+                raise ModelError("slice", f"the loop reaches {self.system.label(state)}, which lies outside the exported "
+                                          f"slice (at K = {self.policy.lookahead}); export the whole system without --slice")
             found = self._turns[state] = self._decide(state)
             if self.on_decide is not None and len(self._turns) % REPORT_EVERY == 0:
                 self.on_decide(len(self._turns))
@@ -190,6 +194,9 @@ class ClosedLoop:
     # -- the world's turn and what a formula sees ----------------------------------------------
     def successors(self, state: StateKey) -> frozenset:
         """The free-run's successors (dead ends have none, whatever EqM's conventions)."""
+        if isinstance(self.system, ExplicitSlice) and self.system.slice.cut_free_run(state):
+            raise ModelError("slice", f"the loop reaches {self.system.label(state)}, whose free-run the exported slice "
+                                      f"left out; export the whole system without --slice")
         return self.system.successors(state)
 
     def observation(self, state: StateKey) -> Observation:

@@ -8,7 +8,7 @@ it is).
 
 from __future__ import annotations
 
-from typing import Callable, Hashable, Iterable
+from typing import Callable, Hashable, Iterable, Mapping
 
 UNNAMED_PREFIX = "u"
 
@@ -27,3 +27,41 @@ def name_unnamed(states: Iterable[Hashable], atoms: Callable[[Hashable], Iterabl
             counter += 1
         names[s] = f"{UNNAMED_PREFIX}{counter}"
     return names
+
+
+def atoms_of_label(text: str) -> frozenset[str] | None:
+    """The atoms of a state written as a scenario labels a state it does not
+    name, ``{a, b(c,d)}``; ``None`` when ``text`` is not of that form."""
+    text = text.strip()
+    if not (text.startswith("{") and text.endswith("}")):
+        return None
+    inner = text[1:-1].strip()
+    if not inner:
+        return frozenset()
+    atoms, depth, start = [], 0, 0
+    for i, ch in enumerate(inner):
+        if ch == "(":
+            depth += 1
+        elif ch == ")":
+            depth -= 1
+        elif ch == "," and depth == 0:
+            atoms.append(inner[start:i].strip())
+            start = i + 1
+    atoms.append(inner[start:].strip())
+    if depth != 0 or not all(atoms):
+        return None
+    return frozenset(atoms)
+
+
+def key_named(names: Mapping[Hashable, str], name: str) -> Hashable | None:
+    """The state that ``names`` (state -> name) calls ``name``, or ``None``."""
+    for key, value in names.items():
+        if value == name:
+            return key
+    return None
+
+
+def numbered(name: str) -> bool:
+    """Whether ``name`` is of the form of an unnamed state's: ``u1, u2, ...``."""
+    number = name[len(UNNAMED_PREFIX):]
+    return name.startswith(UNNAMED_PREFIX) and number.isdigit() and not number.startswith("0")

@@ -209,15 +209,21 @@ class Pipeline:
         model, K, found = self.early_model(state, lookahead, history)
         engine = engine_like(self.engine, model)
         evaluation = engine.evaluate(state, K)
-        helping = {help_action(i): i.party for i in model.intentions}
-        pool = []
-        for o in evaluation.opportunities:
-            if o.action in helping:
-                party = helping[o.action]
-                proposal = found[party][1]
-                assert proposal is not None
-                o = replace(o, action=proposal.robot_action if o.acts_in == 0 else o.action, source=Source.HIRR,
-                            human=party)
-            pool.append(o)
-        pooled = evaluation_from_pool(state, K, pool)
+        pooled = evaluation_from_pool(state, K, as_proposed(model, found, evaluation.opportunities))
         return self._decision(Mode.EARLY, state, pooled, found, None, K, model)
+
+
+def as_proposed(model: IntentionModel, found: dict, opportunities) -> list[Opportunity]:
+    """Early integration's pool as the robot sees it: an opportunity of HIRR's help action
+    in Sigma_I is HIRR's, for its party, and acting now it is the proposal's own action."""
+    helping = {help_action(i): i.party for i in model.intentions}
+    pool = []
+    for o in opportunities:
+        if o.action in helping:
+            party = helping[o.action]
+            proposal = found[party][1]
+            assert proposal is not None
+            o = replace(o, action=proposal.robot_action if o.acts_in == 0 else o.action, source=Source.HIRR,
+                        human=party)
+        pool.append(o)
+    return pool

@@ -131,3 +131,32 @@ def pl_sum(fs: list[PL], weights: list[Fraction]) -> PL:
         pieces.append(Piece(low, high, sum((w * p.slope for w, p in zip(weights, parts)), ZERO),
                             sum((w * p.offset for w, p in zip(weights, parts)), ZERO)))
     return PL(_merged(pieces))
+
+
+class PLAlgebra:
+    """The operations :class:`~proactive_logic.pipeline.sensitivity.Functions` builds degrees
+    with, on functions of the one parameter (``synthesize`` has the same on solver terms)."""
+
+    def const(self, c) -> PL:
+        return PL.const(Fraction(c))
+
+    def var(self, key: str) -> PL:
+        return PL.identity()
+
+    def min(self, fs) -> PL:
+        return pl_min(*fs)
+
+    def max(self, fs) -> PL:
+        return pl_max(*fs)
+
+    def complement(self, f: PL) -> PL:
+        return f.complement()
+
+    def sum(self, fs, weights) -> PL:
+        return pl_sum(list(fs), list(weights))
+
+    def product(self, f: PL, g: PL) -> PL:
+        return pl_product(f, g)
+
+
+PL_ALGEBRA = PLAlgebra()

@@ -18,17 +18,17 @@ the pipeline's.  K (an integer) is walked value by value.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from fractions import Fraction
 
 from ..engines.reference import ReferenceEngine
-from ..model.des_change import DesChange
 from ..model.opportunity import Opportunity
 from ..scenario.system import ScenarioSystem
+from ..scenario.values import EFFECT, with_values
 from ..vocabulary import Source
 from .decision import Decision, Pipeline
 from .early import help_action
-from .piecewise import ONE, PL, ZERO, crossings, pl_max, pl_min, pl_product, pl_sum
+from .piecewise import ONE, PL, PL_ALGEBRA, ZERO, crossings
 
 K_SCAN = 12
 """Without a clock, K is walked at most this far above the current value."""
@@ -68,16 +68,11 @@ class Variants:
 
     def _decide(self, parameter: str, value) -> Decision:
         base = self.pipeline
-        scenario, K = base.scenario, self.lookahead
-        if parameter == "lookahead":
-            K = value
-        elif parameter == "hirr.effect":
-            scenario = replace(scenario, des_change=DesChange(scenario.des_change.mode, value))
-        else:
-            rule = parameter.rsplit(".", 2)[1]
-            d = scenario.desirability
-            scenario = replace(scenario, desirability=replace(d, rules=tuple(
-                replace(r, value=value) if r.name == rule else r for r in d.rules)))
+        K = value if parameter == "lookahead" else self.lookahead
+        scenario = base.scenario
+        if parameter != "lookahead":
+            name = EFFECT if parameter == "hirr.effect" else parameter.rsplit(".", 2)[1]
+            scenario = with_values(scenario, {name: value})
         system = ScenarioSystem(scenario)
         pipeline = Pipeline(scenario, system, ReferenceEngine(system, base.engine.conventions), planners=base.planners)
         return pipeline.decide(self.state, self.mode, K)
@@ -104,142 +99,201 @@ def _shown(d: Decision):
     return d.chosen if d.chosen is not None else "none"
 
 
-# -- the pool as functions of one parameter -------------------------------------------------------------
+# -- the pool as functions of the parameters -------------------------------------------------------------
 class Functions:
-    """The pool's degrees and benefits at ``state`` as piecewise-linear functions of a parameter."""
+    """The pool's degrees and benefits at ``state`` as functions of parameters (keys as
+    :attr:`~proactive_logic.scenario.values.Parameter.key`): piecewise-linear functions of
+    one parameter with :data:`~.piecewise.PL_ALGEBRA` (``explain --sensitivity``), solver
+    terms in several with ``synthesize``'s algebra.  Built from the EqM formulas and
+    Algorithm 3, never sampled."""
 
-    def __init__(self, system, decision: Decision, scenario, parameter: str, conventions) -> None:
-        self.decision, self.scenario, self.parameter = decision, scenario, parameter
+    def __init__(self, system, decision: Decision, scenario, parameters, conventions, algebra=PL_ALGEBRA) -> None:
+        self.decision, self.scenario = decision, scenario
+        self.parameters = (parameters,) if isinstance(parameters, str) else tuple(parameters)
+        self.varied = {p.rsplit(".", 2)[1]: p for p in self.parameters if p.startswith("desirability.rule.")}
+        self.algebra = algebra
         self.system = decision.model if decision.model is not None else system
         self.base = system
         self.engine = ReferenceEngine(self.system, conventions)
         self.conventions = conventions
         self._des: dict = {}
+        self._plain: dict = {}
+        self._bnfs: dict = {}
+        self._varies: dict = {}
+        self._bnf_vary: dict = {}
+        self._reads: dict = {}
 
     # Des ----------------------------------------------------------------------------------------------
-    def des(self, x) -> PL:
+    def des(self, x):
+        """Des(x) in the system the decision is made in (early: Sigma_I's Des_I)."""
         found = self._des.get(x)
         if found is None:
             found = self._des[x] = self._des_of(x)
         return found
 
-    def _des_of(self, x) -> PL:
-        plain = self._plain_des(x)
+    def _des_of(self, x):
+        plain = self.plain_des(x)
         model = self.decision.model
         if model is None:
             return plain
-        change = self._change()
+        decrease, increase = self._change()
         if x in model.helped:
-            return change[1](plain)
+            return increase(plain)
         if x in model.predicted:
-            return change[0](plain)
+            return decrease(plain)
         return plain
 
-    def _plain_des(self, x) -> PL:
-        d = self.scenario.desirability
-        if not self.parameter.startswith("desirability.rule."):
-            return PL.const(self.base.des(x))
+    def plain_des(self, x):
+        """The scenario's own Des(x) (what a formula's ``des`` observes)."""
+        found = self._plain.get(x)
+        if found is None:
+            found = self._plain[x] = self._plain_of(x)
+        return found
+
+    def _plain_of(self, x):
+        a, d = self.algebra, self.scenario.desirability
+        if not self.varied:
+            return a.const(self.base.des(x))
         name = self.base.name_of(x)
         if name is not None and name in d.table:
-            return PL.const(d.table[name])
-        varied = self.parameter.rsplit(".", 2)[1]
+            return a.const(d.table[name])
         if d.fuse is None:
-            return self._combined(x, None, varied)
-        values = [self._combined(x, h, varied) for h in d.humans]
+            return self._combined(x, None)
+        values = [self._combined(x, h) for h in d.humans]
         if d.fuse == "min":
-            return pl_min(*values)
+            return a.min(values)
         if d.fuse == "mean":
-            return pl_sum(values, [Fraction(1, len(values))] * len(values))
-        return pl_sum(values, [d.weights[h] for h in d.humans])
+            return a.sum(values, [Fraction(1, len(values))] * len(values))
+        return a.sum(values, [d.weights[h] for h in d.humans])
 
-    def _combined(self, x, human, varied: str) -> PL:
-        d = self.scenario.desirability
+    def _combined(self, x, human):
+        a, d = self.algebra, self.scenario.desirability
         holding = [r for r in d.rules if (r.human is None or r.human == human) and r.condition.holds(x)]
-        values = [PL.identity() if r.name == varied else PL.const(r.value) for r in holding]
+        values = [a.var(self.varied[r.name]) if r.name in self.varied else a.const(r.value) for r in holding]
         if not values:
-            return PL.const(d.default)
+            return a.const(d.default)
         if d.combine == "first":
             return values[0]
         if d.combine == "min":
-            return pl_min(*values)
-        product = PL.const(ONE)
+            return a.min(values)
+        product = a.const(ONE)
         for v in values:
-            product = pl_product(product, v)
+            product = a.product(product, v)
         return product
 
     def _change(self):
-        """Decrease and increase of Algorithm 3 as functions on PL values."""
-        change = self.scenario.des_change
-        if self.parameter == "hirr.effect":
-            e = PL.identity()
-            mode = change.mode
-
-            def decrease(f: PL) -> PL:
-                d = f.pieces[0].offset          # Des does not vary with e
-                return {"clamp": lambda: pl_min(PL.const(d), e.complement()), "set": lambda: e.complement(),
-                        "additive": lambda: pl_max(PL.const(ZERO), e.affine(-ONE, d)),
-                        "multiplicative": lambda: e.affine(-d, d)}[mode]()
-
-            def increase(f: PL) -> PL:
-                d = f.pieces[0].offset
-                return {"clamp": lambda: pl_max(PL.const(d), e), "set": lambda: e,
-                        "additive": lambda: pl_min(PL.const(ONE), e.affine(ONE, d)),
-                        "multiplicative": lambda: e.affine(ONE - d, d)}[mode]()
-            return decrease, increase
-        e, mode = change.effect, change.mode
-
-        def decrease(f: PL) -> PL:
-            return {"clamp": lambda: pl_min(f, PL.const(ONE - e)), "set": lambda: PL.const(ONE - e),
-                    "additive": lambda: pl_max(PL.const(ZERO), f.affine(ONE, -e)),
-                    "multiplicative": lambda: f.affine(ONE - e, ZERO)}[mode]()
-
-        def increase(f: PL) -> PL:
-            return {"clamp": lambda: pl_max(f, PL.const(e)), "set": lambda: PL.const(e),
-                    "additive": lambda: pl_min(PL.const(ONE), f.affine(ONE, e)),
-                    "multiplicative": lambda: f.affine(ONE - e, e)}[mode]()
-        return decrease, increase
+        """Decrease and increase of Algorithm 3 (:class:`~proactive_logic.model.des_change.DesChange`)."""
+        a, change = self.algebra, self.scenario.des_change
+        e = a.var("hirr.effect") if "hirr.effect" in self.parameters else a.const(change.effect)
+        mode = change.mode
+        if mode == "clamp":
+            return (lambda f: a.min([f, a.complement(e)])), (lambda f: a.max([f, e]))
+        if mode == "set":
+            return (lambda f: a.complement(e)), (lambda f: e)
+        if mode == "additive":
+            return ((lambda f: a.max([a.const(ZERO), a.sum([f, e], [ONE, -ONE])])),
+                    (lambda f: a.min([a.const(ONE), a.sum([f, e], [ONE, ONE])])))
+        # multiplicative: d (1 - e) and 1 - (1 - d)(1 - e) = d + e - d e
+        return ((lambda f: a.sum([f, a.product(f, e)], [ONE, -ONE])),
+                (lambda f: a.sum([f, e, a.product(f, e)], [ONE, ONE, -ONE])))
 
     # the formulas --------------------------------------------------------------------------------------
-    def _bnf(self, a: str, x, k: int) -> PL:
-        results = self.system.results(a, x)
-        if results is None:
-            return PL.const(ZERO)
-        future = {y for r in results for y in self.engine.future(r, k)}
-        return pl_min(*(self.des(y) for y in future)) if future else PL.const(self.conventions.inf_empty)
+    def bnf(self, a: str, x, k: int):
+        key = (a, x, k)
+        found = self._bnfs.get(key)
+        if found is None:
+            results = self.system.results(a, x)
+            if results is None:
+                found = self.algebra.const(ZERO)
+            else:
+                future = {y for r in results for y in self.engine.future(r, k)}
+                found = self.algebra.min([self.des(y) for y in future]) if future else \
+                    self.algebra.const(self.conventions.inf_empty)
+            self._bnfs[key] = found
+        return found
 
-    def _over(self, values: list[PL], maximum: bool) -> PL:
+    def _over(self, values: list, maximum: bool):
         if not values:
-            return PL.const(self.conventions.sup_empty if maximum else self.conventions.inf_empty)
-        return pl_max(*values) if maximum else pl_min(*values)
+            return self.algebra.const(self.conventions.sup_empty if maximum else self.conventions.inf_empty)
+        return self.algebra.max(values) if maximum else self.algebra.min(values)
 
-    def of(self, o: Opportunity) -> tuple[PL, PL]:
-        """(degree, benefit) of ``o`` as functions of the parameter."""
+    def of(self, o: Opportunity) -> tuple:
+        """(degree, benefit) of ``o`` as functions of the parameters."""
         if o.source == Source.HIRR and self.decision.model is None:
             return self._hirr(o)
-        a = o.action
+        al, a = self.algebra, o.action
         if o.source == Source.HIRR:
             intention = next(i for i in self.decision.model.intentions if i.party == o.human)
             a = help_action(intention)
         s, k, kind = o.state, o.k, o.kind
         future = list(self.engine.future(s, k))
-        undesirable = self.des(s).complement()
+        undesirable = al.complement(self.des(s))
         if kind == 0:
-            b = self._bnf(a, s, 0)
-            return pl_min(undesirable, b), b
+            b = self.bnf(a, s, 0)
+            return al.min([undesirable, b]), b
         if kind in (1, 2):
-            b = self._over([self._bnf(a, x, 0) for x in future], kind == 1)
-            return pl_min(undesirable, b), b
+            b = self._over([self.bnf(a, x, 0) for x in future], kind == 1)
+            return al.min([undesirable, b]), b
         if kind in (3, 4):
-            each = [pl_min(self.des(x).complement(), self._bnf(a, x, 0)) for x in future]
-            return self._over(each, kind == 3), self._over([self._bnf(a, x, 0) for x in future], kind == 3)
-        b = self._bnf(a, s, k)
-        return pl_min(self._over([self.des(x).complement() for x in future], kind == 5), b), b
+            each = [al.min([al.complement(self.des(x)), self.bnf(a, x, 0)]) for x in future]
+            return self._over(each, kind == 3), self._over([self.bnf(a, x, 0) for x in future], kind == 3)
+        b = self.bnf(a, s, k)
+        return al.min([self._over([al.complement(self.des(x)) for x in future], kind == 5), b]), b
 
-    def _hirr(self, o: Opportunity) -> tuple[PL, PL]:
+    # which terms can vary at all ----------------------------------------------------------------------
+    def _des_varies(self, x) -> bool:
+        """Whether Des(x) (in the decision's system) may depend on a parameter: a varied rule
+        holds in x (the scenario's own Des), or x is changed by Algorithm 3 and e varies."""
+        found = self._varies.get(x)
+        if found is None:
+            found = False
+            model = self.decision.model
+            if model is not None and "hirr.effect" in self.parameters and (x in model.helped or x in model.predicted):
+                found = True
+            elif self.varied:
+                d = self.scenario.desirability
+                name = self.base.name_of(x)
+                found = not (name is not None and name in d.table) and any(
+                    r.name in self.varied and r.condition.holds(x) for r in d.rules)
+            self._varies[x] = found
+        return found
+
+    def _bnf_varies(self, a: str, x, k: int) -> bool:
+        key = (a, x, k)
+        found = self._bnf_vary.get(key)
+        if found is None:
+            results = self.system.results(a, x)
+            found = self._bnf_vary[key] = results is not None and any(
+                self._des_varies(y) for r in results for y in self.engine.future(r, k))
+        return found
+
+    def reads_varied(self, kind: int, a: str, s, k: int) -> bool:
+        """Whether ``Opp_kind(a, s, k)`` of EqM's formulas (as :meth:`of` builds it) reads a Des
+        value that may depend on a parameter; when not, its degree and benefit are the engine's."""
+        if kind == 0:
+            return self._des_varies(s) or self._bnf_varies(a, s, 0)
+        key = (a, s, k)
+        parts = self._reads.get(key)
+        if parts is None:
+            future = self.engine.future(s, k)
+            near = self._reads.get((s, k))
+            if near is None:
+                near = self._reads[(s, k)] = any(self._des_varies(x) for x in future)
+            parts = self._reads[key] = (self._des_varies(s), near, any(self._bnf_varies(a, x, 0) for x in future),
+                                        self._bnf_varies(a, s, k))
+        here, future_varies, bnf_now, bnf_later = parts
+        if kind in (1, 2):
+            return here or bnf_now
+        if kind in (3, 4):
+            return future_varies or bnf_now
+        return future_varies or bnf_later
+
+    def _hirr(self, o: Opportunity) -> tuple:
+        al = self.algebra
         proposal = self.decision.proposal_for(o)
         decrease, increase = self._change()
-        raised = increase(self._plain_des(proposal.result))
-        return pl_min(decrease(self._plain_des(o.state)).complement(), raised), raised
+        raised = increase(self.plain_des(proposal.result))
+        return al.min([al.complement(decrease(self.plain_des(o.state))), raised]), raised
 
 
 def weighed(pipeline: Pipeline, decision: Decision, mode: str) -> list[Opportunity]:

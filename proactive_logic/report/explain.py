@@ -5,6 +5,7 @@ from __future__ import annotations
 from ..exact import format_decimal, format_degree
 from ..model.opportunity import Opportunity
 from ..pipeline.explain import Explanation, Term
+from ..scenario.values import shown_value
 from .decisions import opportunity_json
 from .table import fill
 
@@ -16,7 +17,7 @@ def _decision_json(d):
 
 
 def interval_json(i) -> dict:
-    bound = (lambda v: None if v is None else (v if isinstance(v, int) else format_degree(v)))
+    bound = (lambda v: None if v is None else (v if isinstance(v, int) else shown_value(v)))     # exact: "p/q"
     return {"parameter": i.parameter, "value": bound(i.value), "low": bound(i.low), "low_included": i.low_included,
             "high": bound(i.high), "high_included": i.high_included, "below": _decision_json(i.below),
             "above": _decision_json(i.above), "note": i.note or None}

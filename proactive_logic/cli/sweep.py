@@ -1,0 +1,193 @@
+"""``proactive sweep`` and ``prove --sweep``: cells on Dask (docs/sweep.md).
+
+The command checks everything it can before a cluster starts -- the grid,
+the policy, the formula's vocabulary, the run and the state, the output
+names and formats -- so that a mistake is one line and exit 2 at once.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import os
+import sys
+from pathlib import Path
+
+from ..errors import InputError, one_line
+from ..io.files import check_writable, distinct_outputs, write_atomically
+from ..io.resources import DEFAULT_SCENARIO, resolve
+from ..loop.check import check_vocabulary, mentions_intention
+from ..loop.closed_loop import Policy, loop_of
+from ..loop.sweep import Question, Sweep, axes_of, cells_of, default_policy, label, run_states, sweep
+from ..ltlf.syntax import parse
+from ..progress import Progress
+from ..report.table import fill, render
+from ..scenario.loading import load_scenario
+from ..scenario.values import shown_value
+from ..vocabulary import Checker, PolicyName, count
+from .common import print_json
+from .options import positive
+
+TABLES = ("csv", "json")
+SHOWN_ERRORS = 10
+"""At most this many failed cells are named on standard error (the table has them all)."""
+
+
+def cluster_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--workers", type=positive, metavar="N",
+                   help="worker processes of the embedded Dask cluster (default: this machine's cores, at most "
+                        "one per cell)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run on an existing Dask cluster, e.g. tcp://10.0.0.5:8786 (its workers need "
+                        "proactive-logic and the scenario at the same path); default: an embedded LocalCluster")
+
+
+def _table_format(path: str) -> str:
+    fmt = Path(path).suffix.lstrip(".").lower()
+    if fmt not in TABLES:
+        raise InputError(path, "--output", "cannot tell the format from the name: give a name ending in .csv or .json")
+    return fmt
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from ..picture.heatmap import check_drawable, heatmap, picture_format
+
+    loaded = load_scenario(args.scenario)
+    scenario = loaded.scenario
+    assert scenario is not None
+    axes = axes_of(loaded, args.grid)
+    policy = PolicyName(args.policy) if args.policy else default_policy(loaded)
+    if args.property is None:
+        for option, value in (("--length", args.length), ("--checker", args.checker)):
+            if value is not None:
+                raise InputError(None, option, "works with --property (a check of the closed loop)")
+        if policy is PolicyName.NONE:
+            raise InputError(None, "--policy", "policy none never acts: give --property to sweep its loop's verdicts")
+    elif args.run is not None:
+        raise InputError(None, "--run", "a run's choices are swept without --property; a check starts at --state")
+    outputs = [o for o in (args.output, args.picture) if o is not None]
+    if args.output is not None:
+        _table_format(args.output)
+    if args.picture is not None:
+        picture_format(args.picture)
+        check_drawable(len(axes))
+    for output in outputs:
+        check_writable(output)
+    distinct_outputs(outputs)
+    start = args.state
+    if args.property is not None:
+        formula = parse(args.property)
+        check_vocabulary(formula, loop_of(loaded, Policy(policy, loaded.lookahead), None, None,
+                                          mentions_intention(formula)), (None, "--property"), args.property)
+        start = args.state or scenario.initial
+        if start is None:
+            raise InputError(loaded.source, "--state", "give the start state with --state (this scenario has no "
+                                                       "initial state)")
+        loaded.state(start)
+    given = args.scenario if args.scenario is not None else DEFAULT_SCENARIO
+    opened = given if resolve(given) != Path(given) else str(Path(scenario.file).resolve())  # a built-in by name
+    q = Question(opened, policy, args.property, start, args.length,
+                 args.checker or Checker.ASP, args.run, args.planner, args.planner_timeout, args.solver_timeout,
+                 os.urandom(6).hex())
+    if args.property is None:
+        run_states(loaded, q)
+    total = len(cells_of(axes))
+    failed = [0]
+    with Progress(total, "sweep") as progress:
+        progress.working_on(f"{count(total, 'cell')} on Dask")
+
+        def done(cell, result) -> None:
+            failed[0] += result["error"] is not None
+            progress.advance(note=f"cell {cell.index} done ({failed[0]} failed)")
+
+        answer = sweep(loaded, q, axes, args.workers, args.scheduler, done)
+    if args.output is not None:
+        write_atomically(args.output, _table_text(answer, _table_format(args.output)))
+        print(one_line(f"wrote {args.output}"), file=sys.stderr)
+    if args.picture is not None:
+        write_atomically(args.picture, heatmap(answer, picture_format(args.picture)))
+        print(one_line(f"wrote {args.picture}"), file=sys.stderr)
+    _report_failures(answer)
+    if args.json:
+        print_json(answer.to_json())
+    elif args.output is None:
+        print(text_table(answer))
+    else:
+        print(_summary(answer))
+    return answer.exit_code()
+
+
+def _summary(answer: Sweep) -> str:
+    where = answer.scheduler or "an embedded LocalCluster"
+    return fill(f"{answer.scenario}: {count(len(answer.cells), 'cell')}, {count(len(answer.failed), 'failed', 'failed')}; "
+                f"{count(answer.workers, 'worker')} ({where})")
+
+
+def _report_failures(answer: Sweep) -> None:
+    failed = [(c, r) for c, r in zip(answer.cells, answer.results) if r["error"] is not None]
+    for cell, result in failed[:SHOWN_ERRORS]:
+        print(one_line(f"proactive: cell {cell.index} ({_values_text(cell)}): {result['error']}"), file=sys.stderr)
+    if len(failed) > SHOWN_ERRORS:
+        print(f"proactive: ... and {len(failed) - SHOWN_ERRORS} more failed cells (see the table)", file=sys.stderr)
+
+
+def _values_text(cell) -> str:
+    return ", ".join(f"{name}={shown_value(v)}" for name, v in cell.values)
+
+
+def _table_text(answer: Sweep, fmt: str) -> str:
+    if fmt == "json":
+        return json.dumps(answer.to_json(), indent=2) + "\n"
+    out = io.StringIO()
+    csv.writer(out, lineterminator="\n").writerows(answer.csv_rows())
+    return out.getvalue()
+
+
+def text_table(answer: Sweep) -> str:
+    """The readable table: a row per cell, the parameters, then the verdict or each state's choice."""
+    names = [p.name for p, _ in answer.axes]
+    q = answer.question
+    failures = any(r["error"] is not None for r in answer.results)
+    headers = [*names, *(["verdict"] if q.property is not None else answer.states), *(["error"] if failures else [])]
+    rows = []
+    for cell, result in zip(answer.cells, answer.results):
+        row = [shown_value(v) for _, v in cell.values]
+        if result["error"] is not None:
+            row += ["failed"] * (1 if q.property is not None else len(answer.states)) + [result["error"]]
+        elif q.property is not None:
+            row += [result["outcome"]] + ([""] if failures else [])
+        else:
+            row += [("none" if s["chosen"] is None else f"{label(s['chosen'])} = {s['chosen']['degree']}")
+                    for s in result["outcome"]] + ([""] if failures else [])
+        rows.append(row)
+    what = (f"{q.property}: policy {q.policy}, from {q.start}" if q.property is not None
+            else f"the choice of policy {q.policy} at {', '.join(answer.states)}")
+    head = fill(f"{answer.scenario}: {what}; {count(len(answer.cells), 'cell')}, "
+                f"{count(len(answer.failed), 'failed', 'failed')}, {count(answer.workers, 'worker')}")
+    return head + "\n" + render(headers, rows, keep=tuple(range(len(names))))
+
+
+# -- prove --sweep ---------------------------------------------------------------------------
+def bounded_records(bounded: list, args: argparse.Namespace, out: Path, progress: Progress) -> list:
+    """The bounded theorems' records, in the catalogue's order: one by one in this
+    process, or with ``--sweep`` (or ``--workers``, ``--scheduler``) one Dask task
+    per theorem (the same records)."""
+    from ..verify.prover import run_theorem
+
+    if not (args.sweep or args.workers is not None or args.scheduler is not None):
+        records = []
+        for t in bounded:
+            progress.working_on(t.name)
+            records.append(run_theorem(t, args.bound, args.lookahead, out, args.solver_timeout))
+            progress.advance()
+        return records
+    from ..pipeline.cluster import run_cells
+    from ..verify.sweep import prove_cell, record_of
+
+    progress.working_on(f"{count(len(bounded), 'theorem')} on Dask")
+    ran = run_cells(prove_cell, [(t.name, args.bound, args.lookahead, str(out), args.solver_timeout) for t in bounded],
+                    args.workers, args.scheduler, lambda i, _: progress.advance(note=f"{bounded[i].name} done"))
+    return [record_of(t, r) for t, r in zip(bounded, ran.results)]
+

@@ -1,0 +1,117 @@
+"""``proactive opps`` and ``proactive export``: questions about the states of one
+system, and the explicit-system file that holds a scenario's system (whole, or
+a marked slice: docs/explicit-format.md)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from ..engines.protocol import prepare
+from ..io.explicit_json import dumps_explicit_system
+from ..io.files import check_writable
+from ..errors import ExitCode, InputError
+from ..model.slice import ExplicitSlice
+from ..progress import Progress
+from ..report.decisions import evaluation_json, evaluation_table
+from ..report.table import fill
+from ..scenario.loading import load, load_scenario
+from ..scenario.system import ScenarioSystem
+from ..vocabulary import count
+from .common import engine_of, inside_slice, lookahead_of, shown, start_of, write_output
+
+
+def cmd_opps(args: argparse.Namespace) -> int:
+    from ..errors import ModelError
+    from ..model.slice import state_by_name
+
+    loaded = load(args.system)
+    lookahead = lookahead_of(loaded, args)
+    engine = engine_of(loaded, args)
+    system = loaded.system
+    labels: dict = {}   # a state the system does not name itself: the name the answer gives it
+    if args.all_states:  # a slice: the states it was made for (as a scenario's are its named states)
+        states = list(system.slice.states) if isinstance(system, ExplicitSlice) else loaded.all_states()
+    else:
+        name = args.state or (loaded.scenario.initial if loaded.scenario else None)
+        try:
+            states = [loaded.state(start_of(loaded, args))]
+        except InputError:
+            # u1, u2, ... as the whole export names them, or {atoms}: the same state in the scenario and its export
+            scenario = loaded.scenario
+            named = {} if scenario is None else {atoms: n for n, atoms in scenario.states.items()}
+            roots = [] if scenario is None else [*([scenario.states[scenario.initial]] if scenario.initial else []),
+                                                *scenario.states.values()]
+            try:
+                found = state_by_name(system, name, named, roots) if name is not None else None
+            except ModelError as error:
+                raise InputError.from_model(loaded.source, error) from None
+            if found is None:
+                raise
+            states = [found[0]]
+            labels[found[0]] = found[1]
+    inside_slice(loaded, states, lookahead, "--state" if not args.all_states else "--all-states", labels)
+    with Progress(len(states) + 1, "opps") as progress:
+        progress.working_on(f"preparing {count(len(states), 'state')} ({engine.name})")
+        prepare(engine, states, lookahead)
+        progress.advance()
+        evaluations = []
+        for s in Progress.each_of(progress, states, lambda s: f"evaluating {labels.get(s, system.label(s))}"):
+            evaluations.append(engine.evaluate(s, lookahead))
+        progress.working_on("writing the answer")
+        if args.json:
+            objects = [{**evaluation_json(system, ev, engine.name),
+                        **({"state": labels[ev.state]} if ev.state in labels else {})} for ev in evaluations]
+            text = json.dumps({"states": objects} if args.all_states else objects[0], indent=2)
+        else:
+            text = (fill(f"{shown(args.system, loaded.source)}: K = {lookahead}, engine {engine.name}") + "\n"
+                    + evaluation_table(loaded, [(labels.get(ev.state, system.label(ev.state)), ev) for ev in evaluations]))
+    print(text)
+    return ExitCode.OK
+
+
+def cmd_export(args: argparse.Namespace) -> int:
+    from ..errors import ModelError
+    from ..model.slice import MAX_EXPORT_STATES, TooManyStates, marked_slice, paused_gc, reachable_system, state_by_name
+
+    loaded = load_scenario(args.scenario)
+    system, scenario = loaded.system, loaded.scenario
+    assert isinstance(system, ScenarioSystem) and scenario is not None
+    lookahead = lookahead_of(loaded, args)
+    max_states = args.max_states if args.max_states is not None else MAX_EXPORT_STATES
+    if args.state and not args.slice:
+        raise InputError(None, "--state", "the whole system has every state: give --slice for the part EqM needs at --state")
+    if args.output != "-":
+        check_writable(args.output)  # a bad output name fails before the work
+    names = {atoms: name for name, atoms in scenario.states.items()}
+    roots = list(dict.fromkeys([*([scenario.states[scenario.initial]] if scenario.initial else []),
+                                *scenario.states.values()]))
+    with Progress(1, "export") as progress, paused_gc():
+        if args.slice:
+            chosen = []
+            for given in args.state or list(scenario.states):   # a state the scenario does not name keeps the whole export's name
+                try:
+                    chosen.append(loaded.state(given))
+                except InputError:
+                    try:
+                        found = state_by_name(system, given, names, roots, max_states)
+                    except ModelError as error:
+                        raise InputError(loaded.source, "--state", error.problem) from None
+                    if found is None:
+                        raise
+                    chosen.append(found[0])
+                    names[found[0]] = found[1]
+            progress.working_on(f"the states EqM needs at {count(len(chosen), 'state')}, K = {lookahead}")
+            exported = marked_slice(system, chosen, lookahead, names)
+        else:
+            progress.working_on(f"the states reachable from {count(len(roots), 'state')} of the scenario")
+            try:
+                exported = reachable_system(system, roots, lookahead, names, max_states)
+            except TooManyStates as error:
+                raise InputError(loaded.source, None, f"{error.problem}, past the export's limit: export the part EqM "
+                                                      f"needs at some states with --slice [--state S], or raise the "
+                                                      f"limit with --max-states N") from None
+        progress.working_on(f"writing {count(len(exported.states), 'state')}")
+        text = dumps_explicit_system(exported)
+    write_output(args.output, text)
+    return ExitCode.OK

@@ -1,0 +1,161 @@
+"""The numbers of a scenario a command may change: a Des rule's value, named by
+the rule's name, HIRR's effect ``e`` and EqM's look-ahead ``K``.
+
+One place reads them and builds the changed scenario, for ``--set``
+(``run``, ``check``, ``explain``), ``synthesize --vary/--range`` and
+``sweep --grid``.  Values are exact: ``0.3``, ``1/3``.
+
+Text forms
+    ``NAME=VALUE``          a setting (``--set dirty_dishes=1/5``)
+    ``NAME=LO..HI``         a closed range (``--range dirty_dishes=0..1/2``)
+    ``NAME=LO..HI/N``       a grid of N equal steps, N + 1 values (``0..1/10``: 0, 1/10, ..., 1);
+                            the last ``/N`` is always the number of steps, so ``1/4..3/4/2`` is 1/4, 1/2, 3/4
+    ``K=LO..HI``            every whole look-ahead from LO to HI
+    ``NAME=V1,V2,...``      a grid of listed values
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from fractions import Fraction
+from typing import Mapping
+
+from ..errors import InputError
+from ..exact import ONE, ZERO, format_degree, parse_fraction
+from ..model.des_change import DesChange
+from .spec import Scenario
+
+EFFECT = "e"
+LOOKAHEAD = "K"
+MAX_GRID = 10_000
+"""The most values one grid axis may have."""
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A number of the scenario a command varies: a Des rule (by its name), ``e`` or ``K``."""
+
+    name: str
+
+    @property
+    def key(self) -> str:
+        """The name ``explain --sensitivity`` reports it by."""
+        if self.name == EFFECT:
+            return "hirr.effect"
+        if self.name == LOOKAHEAD:
+            return "lookahead"
+        return f"desirability.rule.{self.name}.des"
+
+    @property
+    def whole(self) -> bool:
+        return self.name == LOOKAHEAD
+
+
+def parameter(scenario: Scenario, name: str, where: str, lookahead: bool = True) -> Parameter:
+    """The parameter ``name`` of ``scenario``, or one line naming the ones there are."""
+    rules = [r.name for r in scenario.desirability.rules]
+    if name == EFFECT or (name == LOOKAHEAD and lookahead) or name in rules:
+        if rules.count(name) > 1:
+            raise InputError(None, where, f"{scenario.file} has {rules.count(name)} Des rules named {name!r}")
+        return Parameter(name)
+    known = ", ".join(dict.fromkeys(rules)) or "none"
+    extra = f"{EFFECT} (HIRR's effect)" + (f", {LOOKAHEAD} (the look-ahead)" if lookahead else "")
+    raise InputError(None, where, f"unknown parameter {name!r}: the Des rules of {scenario.name} are {known}; also {extra}")
+
+
+def value_of(p: Parameter, text: str, where: str) -> Fraction | int:
+    """One exact value of ``p``: a degree in [0, 1], or a whole K >= 0."""
+    try:
+        value = parse_fraction(text.strip())
+    except (ValueError, ZeroDivisionError):
+        raise InputError(None, where, f"{p.name}: expected an exact number (0.3, 1/3), got {text.strip()!r}") from None
+    if p.whole:
+        if value.denominator != 1 or value < 0:
+            raise InputError(None, where, f"{p.name}: expected a whole look-ahead >= 0, got {text.strip()}")
+        return int(value)
+    if not ZERO <= value <= ONE:
+        raise InputError(None, where, f"{p.name}: {format_degree(value)} is outside [0, 1]")
+    return value
+
+
+def _split(scenario: Scenario, text: str, where: str, lookahead: bool) -> tuple[Parameter, str]:
+    name, sep, rest = text.partition("=")
+    if not sep or not name.strip():
+        raise InputError(None, where, f"expected NAME=..., got {text!r}")
+    return parameter(scenario, name.strip(), where, lookahead), rest
+
+
+def setting(scenario: Scenario, text: str, where: str = "--set") -> tuple[Parameter, Fraction | int]:
+    """``NAME=VALUE``."""
+    p, rest = _split(scenario, text, where, True)
+    return p, value_of(p, rest, where)
+
+
+def value_range(scenario: Scenario, text: str, where: str = "--range") -> tuple[Parameter, Fraction, Fraction]:
+    """``NAME=LO..HI`` (a Des rule or ``e``), LO <= HI."""
+    p, rest = _split(scenario, text, where, False)
+    low, sep, high = rest.partition("..")
+    if not sep:
+        raise InputError(None, where, f"expected {p.name}=LO..HI, got {text!r}")
+    lo, hi = value_of(p, low, where), value_of(p, high, where)
+    if lo > hi:
+        raise InputError(None, where, f"{p.name}: the range {format_degree(lo)}..{format_degree(hi)} is empty")
+    return p, lo, hi
+
+
+def grid(scenario: Scenario, text: str, where: str = "--grid") -> tuple[Parameter, tuple]:
+    """``NAME=LO..HI/N``, ``K=LO..HI`` or ``NAME=V1,V2,...``: the values in order, each once."""
+    p, rest = _split(scenario, text, where, True)
+    if ".." not in rest:
+        values = [value_of(p, v, where) for v in rest.split(",")]
+    else:
+        low, _, right = rest.partition("..")
+        steps = None
+        if "/" in right and not (p.whole and right.count("/") == 0):
+            high, _, n = right.rpartition("/")
+            if p.whole or not high:
+                raise InputError(None, where, f"{p.name}: expected LO..HI/N (N steps), got {text!r}"
+                                 if not p.whole else f"K: expected whole numbers LO..HI, got {text!r}")
+            if not n.strip().isdigit() or int(n) < 1:
+                raise InputError(None, where, f"{p.name}: the number of steps after the last / must be a whole number >= 1, got {n!r}")
+            steps = int(n)
+        else:
+            high = right
+            if not p.whole:
+                raise InputError(None, where, f"{p.name}: give the number of steps: {p.name}={low}..{right}/N")
+        lo, hi = value_of(p, low, where), value_of(p, high, where)
+        if lo > hi:
+            raise InputError(None, where, f"{p.name}: the range {low}..{high} is empty")
+        if p.whole:
+            values = list(range(int(lo), int(hi) + 1))
+        else:
+            assert steps is not None
+            if steps > MAX_GRID:
+                raise InputError(None, where, f"{p.name}: {steps} steps (at most {MAX_GRID})")
+            values = [lo + (hi - lo) * Fraction(i, steps) for i in range(steps + 1)]
+    if len(values) > MAX_GRID + 1:
+        raise InputError(None, where, f"{p.name}: {len(values)} values (at most {MAX_GRID + 1})")
+    return p, tuple(dict.fromkeys(values))
+
+
+def with_values(scenario: Scenario, values: Mapping[str, Fraction | int]) -> Scenario:
+    """``scenario`` with the named Des rules' values and ``e`` replaced (``K`` is not a
+    part of the scenario's Des: the caller passes it as the look-ahead)."""
+    rules = {n: Fraction(v) for n, v in values.items() if n not in (EFFECT, LOOKAHEAD)}
+    if rules:
+        d = scenario.desirability
+        scenario = replace(scenario, desirability=replace(d, rules=tuple(
+            replace(r, value=rules[r.name]) if r.name in rules else r for r in d.rules)))
+    if EFFECT in values:
+        scenario = replace(scenario, des_change=DesChange(scenario.des_change.mode, Fraction(values[EFFECT])))
+    if LOOKAHEAD in values:
+        scenario = replace(scenario, lookahead=int(values[LOOKAHEAD]))
+    return scenario
+
+
+def shown_value(value: Fraction | int) -> str:
+    """A value as the JSON contracts give it: ``"p/q"`` (``"1/2"``, ``"0"``), a look-ahead as a number."""
+    if isinstance(value, int):
+        return str(value)
+    value = Fraction(value)
+    return f"{value.numerator}/{value.denominator}" if value.denominator != 1 else str(value.numerator)
