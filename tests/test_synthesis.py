@@ -226,3 +226,20 @@ def test_set_on_explain_and_run(capsys):
     assert {s["label"]: s for s in json.loads(capsys.readouterr().out)["steps"]}
     assert main(["run", "hiking", "--mode", "eqm", "--set", "K=1", "-K", "2"]) == 2
     assert "K is set twice" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv, says", [
+    (["sweep", "hiking", "--grid", "K=0..99999999999"], "must be at most 10000"),
+    (["sweep", "hiking", "--grid", "K=5000..10001"], "must be at most 10000"),
+    (["check", "hiking", "--policy", "eqm", "--property", "G true", "--set", "K=99999999999999999999"],
+     "must be at most 10000"),
+    (["check", "hiking", "--policy", "eqm", "--property", "G true", "--set", "dirty_dishes=0.3",
+      "--set", "dirty_dishes=0.9"], "dirty_dishes is set twice"),
+    (["synthesize", "hiking", "--policy", "eqm", "--property", "G true", "--vary", "dirty_dishes",
+      "--range", "dirty_dishes=1/2..1/4"], "the range 1/2..1/4 is empty"),
+    (["sweep", "hiking", "--grid", "dirty_dishes=0..1/2/2", "--scheduler", "tcp://no-port"], "tcp://host:8786"),
+])
+def test_values_past_their_limits_are_one_line(capsys, argv, says):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert says in err and len(err.strip().splitlines()) == 1, err

@@ -32,7 +32,12 @@ def with_settings(loaded: Loaded, args: argparse.Namespace) -> Loaded:
         return loaded
     if loaded.scenario is None:
         raise InputError(loaded.source, "--set", "changes a scenario's Des rules, e or K: give a scenario directory")
-    values = dict(setting(loaded.scenario, text) for text in texts)
+    values: dict = {}
+    for text in texts:
+        p, v = setting(loaded.scenario, text)
+        if p in values:
+            raise InputError(loaded.source, "--set", f"{p.name} is set twice")
+        values[p] = v
     scenario = with_values(loaded.scenario, {p.name: v for p, v in values.items()})
     if getattr(args, "lookahead", None) is not None and any(p.name == LOOKAHEAD for p in values):
         raise InputError(loaded.source, "--set", "K is set twice (--set K=... and -K)")

@@ -184,7 +184,7 @@ def synthesis_text(result: Synthesis, document: dict, source: str) -> str:
             lines.append("  " + " and ".join(_interval(name, b) for name, b in box.items()))
     else:
         exactly = "at least" if result.status == "incomplete" else "exactly"
-        lines.append(fill(f"the property holds {exactly} in the union of these {len(region['cells'])} regions "
+        lines.append(fill(f"the property holds {exactly} in the union of these {count(len(region['cells']), 'region')} "
                           f"({checks}){'; ' + region['note'] if region['note'] and result.status != 'incomplete' else ''}:"))
         for cell in region["cells"]:
             lines.append("  " + (" and ".join(cell["constraints"]) or "everywhere in the ranges"))

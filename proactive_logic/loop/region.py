@@ -14,7 +14,7 @@ from fractions import Fraction
 
 import z3
 
-from ..errors import SolverError
+from ..errors import SolverError, SolverTimeout
 from .linear import Atom, real
 
 MAX_BOXES = 256
@@ -85,7 +85,7 @@ class Region:
         s.add(*constraints)
         answer = s.check()
         if answer == z3.unknown:
-            raise SolverError("z3", f"synthesize: z3 answered unknown ({s.reason_unknown()})")
+            raise unknown(s.reason_unknown())
         return answer == z3.sat
 
     def _extent(self, constraints: list, v, maximize: bool) -> tuple[Fraction, bool] | None:
@@ -96,7 +96,10 @@ class Region:
             o.set("timeout", max(1, int(self.timeout * 1000)))
         o.add(*constraints)
         h = o.maximize(v) if maximize else o.minimize(v)
-        if o.check() != z3.sat:
+        answer = o.check()
+        if answer == z3.unknown:
+            raise unknown(o.reason_unknown())
+        if answer != z3.sat:
             return None
         inf, value, eps = (number(x) for x in (o.upper_values(h) if maximize else o.lower_values(h)))
         if inf != 0 or value is None or eps is None:
@@ -128,6 +131,13 @@ class Region:
                         continue
                     return [_with(box, i, left), _with(box, i, right)]
         return None
+
+
+def unknown(reason: str) -> SolverError:
+    """z3's ``unknown``: a timeout (exit 4) or a failure (exit 3), never an answer."""
+    if "timeout" in reason or "canceled" in reason:
+        return SolverTimeout("z3", f"synthesize: z3 ran out of time ({reason}; raise --solver-timeout)")
+    return SolverError("z3", f"synthesize: z3 answered unknown ({reason})")
 
 
 def number(v) -> Fraction | None:

@@ -56,7 +56,7 @@ from .check import Verdict, check, mentions_intention
 from .closed_loop import Policy, loop_of
 from .graph import explore
 from .linear import Atom, Linear, Terms, before
-from .region import Box, Region, number
+from .region import Box, Region, number, unknown
 
 MAX_CHECKS = 200
 """The most closed-loop checks one synthesis makes (``--max-checks``)."""
@@ -252,7 +252,7 @@ class Synthesizer:
                 status = "feasible" if any(c.holds for c in cells) else "infeasible"
                 break
             if answer != z3.sat:
-                raise SolverError("z3", f"synthesize: z3 answered {answer} ({solver.reason_unknown()})")
+                raise unknown(solver.reason_unknown())
             cell = self.cell_at(self._point(solver.model()))
             cells.append(cell)
             solver.add(z3.Not(self.cell_formula(cell)))

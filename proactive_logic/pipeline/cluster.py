@@ -35,6 +35,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -213,19 +214,59 @@ def _kill(host: subprocess.Popen) -> None:
 
 
 def _connect(distributed, address: str, what: str):
-    """A client of the scheduler at ``address`` that has at least one worker, or one line."""
-    if "://" not in address:
+    """A client of the scheduler at ``address`` that has at least one worker, or one line.  The
+    connection is made in a thread and waited for at most :data:`CONNECT_TIMEOUT` (and a little):
+    an endpoint that accepts and never answers, or answers something else than Dask, is a
+    :class:`SolverError` like one that refuses."""
+    if "://" not in address or _malformed(address):
         raise InputError(None, "--scheduler", f"expected a scheduler's address such as tcp://host:8786, got {address!r}")
-    try:
-        client = distributed.Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
-    except (ValueError, TypeError) as error:
-        raise InputError(None, "--scheduler", f"{address}: {error}") from None
-    except (OSError, TimeoutError) as error:
-        raise SolverError("dask", one_line(f"cannot reach {what} within {CONNECT_TIMEOUT:g} s "
-                                           f"({type(error).__name__}: {error})")) from None
+    _quiet_half_built_clients()
+    found: dict = {}
+
+    def connect() -> None:
+        try:
+            found["client"] = distributed.Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
+        except BaseException as error:       # whatever the endpoint made of it: reported below
+            found["error"] = error
+
+    thread = threading.Thread(target=connect, name="proactive-dask-connect", daemon=True)
+    thread.start()
+    thread.join(CONNECT_TIMEOUT + 5)
+    error = found.get("error")
+    if isinstance(error, KeyboardInterrupt):
+        raise error
+    if "client" not in found:
+        why = "no answer" if thread.is_alive() else (
+            f"{type(error).__name__}: {error}" if isinstance(error, (OSError, TimeoutError))
+            else f"what answers there is not a Dask scheduler: {type(error).__name__}")
+        raise SolverError("dask", one_line(f"cannot reach {what} within {CONNECT_TIMEOUT:g} s ({why})"))
+    client = found["client"]
     try:
         client.wait_for_workers(1, timeout=CONNECT_TIMEOUT)
-    except (OSError, TimeoutError):
+    except Exception:
         client.close()
         raise SolverError("dask", f"{what} has no worker (waited {CONNECT_TIMEOUT:g} s)") from None
     return client
+
+
+def _malformed(address: str) -> bool:
+    """An address whose form is wrong (no port, an unknown protocol), as opposed to one that cannot be reached."""
+    protocol, _, rest = address.partition("://")
+    host, _, port = rest.rpartition(":")
+    return protocol not in ("tcp", "tls", "inproc", "ucx", "ws", "wss") or not host or not port.isdigit()
+
+
+def _quiet_half_built_clients() -> None:
+    """A client that failed to connect is collected later; its ``__del__`` complaint is not the answer."""
+    previous = sys.unraisablehook
+    if getattr(previous, "proactive_dask", False):
+        return
+
+    def hook(unraisable) -> None:
+        where = getattr(unraisable.object, "__module__", None) or getattr(type(unraisable.object), "__module__", "")
+        if str(where).startswith("distributed"):
+            return
+        previous(unraisable)
+
+    hook.proactive_dask = True  # type: ignore[attr-defined]
+    sys.unraisablehook = hook

@@ -22,6 +22,7 @@ from typing import Mapping
 
 from ..errors import InputError
 from ..exact import ONE, ZERO, format_degree, parse_fraction
+from ..model.conventions import MAX_LOOKAHEAD
 from ..model.des_change import DesChange
 from .spec import Scenario
 
@@ -72,6 +73,8 @@ def value_of(p: Parameter, text: str, where: str) -> Fraction | int:
     if p.whole:
         if value.denominator != 1 or value < 0:
             raise InputError(None, where, f"{p.name}: expected a whole look-ahead >= 0, got {text.strip()}")
+        if value > MAX_LOOKAHEAD:
+            raise InputError(None, where, f"{p.name}: must be at most {MAX_LOOKAHEAD}, got {text.strip()}")
         return int(value)
     if not ZERO <= value <= ONE:
         raise InputError(None, where, f"{p.name}: {format_degree(value)} is outside [0, 1]")
@@ -99,7 +102,7 @@ def value_range(scenario: Scenario, text: str, where: str = "--range") -> tuple[
         raise InputError(None, where, f"expected {p.name}=LO..HI, got {text!r}")
     lo, hi = value_of(p, low, where), value_of(p, high, where)
     if lo > hi:
-        raise InputError(None, where, f"{p.name}: the range {format_degree(lo)}..{format_degree(hi)} is empty")
+        raise InputError(None, where, f"{p.name}: the range {shown_value(lo)}..{shown_value(hi)} is empty")
     return p, lo, hi
 
 
@@ -125,8 +128,10 @@ def grid(scenario: Scenario, text: str, where: str = "--grid") -> tuple[Paramete
                 raise InputError(None, where, f"{p.name}: give the number of steps: {p.name}={low}..{right}/N")
         lo, hi = value_of(p, low, where), value_of(p, high, where)
         if lo > hi:
-            raise InputError(None, where, f"{p.name}: the range {low}..{high} is empty")
+            raise InputError(None, where, f"{p.name}: the range {shown_value(lo)}..{shown_value(hi)} is empty")
         if p.whole:
+            if hi - lo + 1 > MAX_GRID + 1:
+                raise InputError(None, where, f"{p.name}: {hi - lo + 1} values (at most {MAX_GRID + 1})")
             values = list(range(int(lo), int(hi) + 1))
         else:
             assert steps is not None
