@@ -28,6 +28,7 @@ from proactive_logic.loop.synthesis import Synthesizer  # noqa: E402
 from proactive_logic.ltlf.syntax import parse  # noqa: E402
 from proactive_logic.scenario.loading import load  # noqa: E402
 from proactive_logic.scenario.values import parameter  # noqa: E402
+from sensitivity import spread  # noqa: E402  (benchmarks/sensitivity.py: the same median (min-max))
 
 DISHES_FIRST = "G (dishes_dirty & intends(hiking) -> did(clean))"
 WARNED = "!(!did(warn) U (outside(user) & current_weather(hail)))"
@@ -44,10 +45,6 @@ def once(path: Path, formula: str, policy: str, names: list[str]) -> tuple[float
     result = Synthesizer(loaded, parse(formula), policy, ps, [(Fraction(0), Fraction(1))] * len(ps),
                          loaded.lookahead, None, start, "asp").run()
     return checked, time.perf_counter() - began, len(result.cells), result.status
-
-
-def spread(values: list[float]) -> str:
-    return f"{statistics.median(values):.2f} ({min(values):.2f}-{max(values):.2f})"
 
 
 def main() -> None:

@@ -54,11 +54,14 @@ def inside_slice(loaded: Loaded, states, lookahead: int, where: str, labels: dic
     """On a slice, every state asked about must be answerable from what it lists
     (:func:`~proactive_logic.model.slice.outside_slice`); else one line that says so."""
     system = loaded.system
+    if not isinstance(system, ExplicitSlice):
+        return
+    own = set(slice_states(loaded))
     for s in states:
         if outside_slice(system, s, lookahead):
             shown_as = (labels or {}).get(s, system.label(s))
             # the slice numbers u1, u2, ... within itself: the scenario knows such a state by its atoms
-            again = shown_as if s in slice_states(loaded) or not numbered(shown_as) else \
+            again = shown_as if s in own or not numbered(shown_as) else \
                 "{" + ", ".join(sorted(system.atoms(s))) + "}"
             raise InputError(loaded.source, where,
                              f"{shown_as} lies outside the exported slice (EqM there at K = {lookahead} reads states "

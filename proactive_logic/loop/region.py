@@ -78,11 +78,16 @@ class Region:
             out.append(v <= real(b.high) if b.high_included else v < real(b.high))
         return out
 
-    def _sat(self, constraints: list) -> bool:
+    def solver(self, constraints: list) -> z3.Solver:
+        """A z3 solver of ``constraints``, with the timeout."""
         s = z3.Solver()
         if self.timeout is not None:
             s.set("timeout", max(1, int(self.timeout * 1000)))
         s.add(*constraints)
+        return s
+
+    def _sat(self, constraints: list) -> bool:
+        s = self.solver(constraints)
         answer = s.check()
         if answer == z3.unknown:
             raise unknown(s.reason_unknown())

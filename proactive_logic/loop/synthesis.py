@@ -111,16 +111,6 @@ class Synthesizer:
         self.planners = planners
         self.compares = [f for f in formula.subformulas() if isinstance(f, Compare)]
 
-    def _in_ranges(self) -> list:
-        return self.region.in_ranges()
-
-    def _solver(self) -> z3.Solver:
-        s = z3.Solver()
-        if self.timeout is not None:
-            s.set("timeout", max(1, int(self.timeout * 1000)))
-        s.add(*self._in_ranges())
-        return s
-
     def _point(self, model: z3.ModelRef) -> tuple[Fraction, ...]:
         out = []
         for p in self.parameters:
@@ -232,18 +222,18 @@ class Synthesizer:
             return
         decision = pipeline.decide(s, Mode.EQM, self.policy.lookahead)
         plain = self._functions(pipeline, decision, terms)
+        values = {"des": plain.plain_des(s)}
+        if any(c.quantity == "eq" for c in self.compares):
+            # Eq(s, K) = 1 - the highest degree of EqM's pool (1 when nothing is inferred)
+            degrees = [d for d, _, _ in self._pool(pipeline, decision, Mode.EQM, plain, s)]
+            values["eq"] = terms.complement(terms.max([Linear.number(ZERO)] + degrees))
         for c in self.compares:
-            if c.quantity == "des":
-                value = plain.plain_des(s)
-            else:       # Eq(s, K) = 1 - the highest degree of EqM's pool (1 when nothing is inferred)
-                degrees = [d for d, _, _ in self._pool(pipeline, decision, Mode.EQM, plain, s)]
-                value = terms.complement(terms.max([Linear.number(ZERO)] + degrees))
-            terms.order(value, Linear.number(Fraction(c.value)))
+            terms.order(values[c.quantity], Linear.number(Fraction(c.value)))
 
     # the loop of rounds --------------------------------------------------------------------------------
     def run(self, max_checks: int = MAX_CHECKS, on_round: Callable[[int, Cell], None] | None = None) -> Synthesis:
         began = time.perf_counter()
-        solver = self._solver()
+        solver = self.region.solver(self.region.in_ranges())
         cells: list[Cell] = []
         status = "incomplete"
         while len(cells) < max_checks:

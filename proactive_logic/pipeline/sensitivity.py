@@ -19,6 +19,7 @@ the pipeline's.  K (an integer) is walked value by value.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from fractions import Fraction
 
 from ..engines.reference import ReferenceEngine
@@ -126,17 +127,14 @@ class Functions:
     # Des ----------------------------------------------------------------------------------------------
     def des(self, x):
         """Des(x) in the system the decision is made in (early: Sigma_I's Des_I)."""
-        found = self._des.get(x)
-        if found is None:
-            found = self._des[x] = self._des_of(x)
-        return found
+        return _memo(self._des, x, self._des_of)
 
     def _des_of(self, x):
         plain = self.plain_des(x)
         model = self.decision.model
         if model is None:
             return plain
-        decrease, increase = self._change()
+        decrease, increase = self._changes
         if x in model.helped:
             return increase(plain)
         if x in model.predicted:
@@ -145,10 +143,7 @@ class Functions:
 
     def plain_des(self, x):
         """The scenario's own Des(x) (what a formula's ``des`` observes)."""
-        found = self._plain.get(x)
-        if found is None:
-            found = self._plain[x] = self._plain_of(x)
-        return found
+        return _memo(self._plain, x, self._plain_of)
 
     def _plain_of(self, x):
         a, d = self.algebra, self.scenario.desirability
@@ -181,7 +176,8 @@ class Functions:
             product = a.product(product, v)
         return product
 
-    def _change(self):
+    @cached_property
+    def _changes(self):
         """Decrease and increase of Algorithm 3 (:class:`~proactive_logic.model.des_change.DesChange`)."""
         a, change = self.algebra, self.scenario.des_change
         e = a.var("hirr.effect") if "hirr.effect" in self.parameters else a.const(change.effect)
@@ -291,9 +287,16 @@ class Functions:
     def _hirr(self, o: Opportunity) -> tuple:
         al = self.algebra
         proposal = self.decision.proposal_for(o)
-        decrease, increase = self._change()
+        decrease, increase = self._changes
         raised = increase(self.plain_des(proposal.result))
         return al.min([al.complement(decrease(self.plain_des(o.state))), raised]), raised
+
+
+def _memo(cache: dict, key, make):
+    found = cache.get(key)
+    if found is None:
+        found = cache[key] = make(key)
+    return found
 
 
 def weighed(pipeline: Pipeline, decision: Decision, mode: str) -> list[Opportunity]:
