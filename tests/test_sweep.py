@@ -8,6 +8,7 @@ from __future__ import annotations
 import csv
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -81,10 +82,13 @@ def scheduler():
     import distributed
 
     directory = tempfile.mkdtemp(prefix="proactive-test-dask-")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                                  local_directory=directory, scheduler_port=0, host="127.0.0.1",
-                                  scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}) as local:
-        yield local.scheduler_address
+    try:
+        with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+                                      local_directory=directory, scheduler_port=0, host="127.0.0.1",
+                                      scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}) as local:
+            yield local.scheduler_address
+    finally:
+        shutil.rmtree(directory, ignore_errors=True)      # the cluster's working files go with it
 
 
 def run_json(capsys, argv: list[str], code: int = 0) -> dict:
