@@ -87,6 +87,21 @@ class RecognitionMethod(StrEnum):
 
     SHORTEST_PLAN = "shortest-plan"      # the paper's Algorithm 1: the unique cheapest remaining plan
     COST_DIFFERENCE = "cost-difference"  # Ramírez and Geffner (2010): the posterior from cost differences
+    LANDMARK = "landmark"                # Pereira, Oren and Meneguzzi (2017): goal completion h_gc
+    LANDMARK_UNIQUENESS = "landmark-uniqueness"  # the same paper: landmark uniqueness h_uniq
+    RELAXED_PLAN = "relaxed-plan"        # after Ramírez and Geffner (2009): observations in a relaxed plan
+
+    @property
+    def reads_history(self) -> bool:
+        """Whether the method reads the human's observed actions (an ordered
+        subsequence of their plan from the run's first state), not only the state."""
+        return self is not RecognitionMethod.SHORTEST_PLAN
+
+    @property
+    def heuristic(self) -> bool:
+        """Whether it scores goals on the delete relaxation (:mod:`~proactive_logic.hirr.heuristic_recognition`)."""
+        return self in (RecognitionMethod.LANDMARK, RecognitionMethod.LANDMARK_UNIQUENESS,
+                        RecognitionMethod.RELAXED_PLAN)
 
 
 class Checker(StrEnum):

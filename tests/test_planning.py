@@ -334,16 +334,21 @@ def switch_board(tmp_path: Path, n: int, goals: str) -> Path:
     return tmp_path
 
 
-@pytest.mark.parametrize("method", ["shortest-plan", "cost-difference"])
-def test_a_search_cut_by_the_time_limit(tmp_path, capsys, method):
+def test_a_search_cut_by_the_time_limit(tmp_path, capsys):
     board = switch_board(tmp_path, 22, "(on s1)\n(done)\n")  # (done): 2^22 states to exhaust
     start = time.perf_counter()
-    code = recognize(board, "--planner-timeout", "0.5", "--method", method)
+    code = recognize(board, "--planner-timeout", "0.5", "--method", "shortest-plan")
     spent = time.perf_counter() - start
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 4 and len(err) == 1, err
     assert "(done)" in err[0] and "spent" in err[0] and "0.5 s" in err[0], err[0]
     assert spent < 120      # cut by the limit: exhausting 2^22 states would take far longer
+    # cost-difference answers with what its cut searches prove (issue 29): exact or bounded, exit 0
+    code = recognize(board, "--planner-timeout", "0.5", "--method", "cost-difference", "--json")
+    out = capsys.readouterr()
+    assert code == 0, out.err
+    result = json.loads(out.out)
+    assert result["cost_status"]["(on s1)"] == "exact" and set(result["cost_status"]) == {"(on s1)", "(done)"}
 
 
 def test_unsolvable_goal_is_null_and_solvable_board_is_long(tmp_path, capsys):

@@ -12,9 +12,10 @@ from ..vocabulary import AspEncoding, Checker, EngineName, Mode, PictureFormat, 
 from . import check, commands, systems
 from .options import (
     EXIT_CODES_HELP, Parser, bounded, conventions_option, engine_and_json, engine_options, json_option, lookahead_option,
-    planner_options, positive_at_most, rational, scenario_argument, set_option, solver_timeout_option, start_option,
+    planner_options, positive_at_most, rational, scenario_argument, seconds, set_option, solver_timeout_option, start_option,
     subcommand, system_argument,
 )
+from ..hirr.files import DEFAULT_DEADLINE
 from ..limits import MAX_CHECKS_LIMIT, MAX_EXPORT_LIMIT, MAX_PROVE_LOOKAHEAD, MAX_PROVE_STATES
 
 bounded_states = positive_at_most(MAX_PROVE_STATES, "a query grows as the states squared times K")
@@ -71,8 +72,17 @@ def _recognize(sub) -> None:
                    help="ground actions, one per line: applied in order from the initial state (shortest-plan), "
                         "or an ordered subsequence of the plan with gaps (cost-difference)")
     p.add_argument("--method", choices=tuple(RecognitionMethod), default=RecognitionMethod.SHORTEST_PLAN,
-                   help="shortest-plan (default, the paper's: the unique cheapest remaining plan) or cost-difference "
-                        "(Ramirez and Geffner 2010: a posterior over the goals from c(G, O) - c(G, not O))")
+                   help="shortest-plan (default, the paper's: the unique cheapest remaining plan from the observed "
+                        "state; not meant for observations with gaps), cost-difference (Ramirez and Geffner 2010: a "
+                        "posterior from c(G, O) - c(G, not O), exact or bounded within --deadline), landmark or "
+                        "landmark-uniqueness (Pereira, Oren and Meneguzzi 2017: landmark goal completion, "
+                        "uniqueness), relaxed-plan (after Ramirez and Geffner 2009: observations in a relaxed plan)")
+    p.add_argument("--deadline", type=seconds, default=DEFAULT_DEADLINE, metavar="SECONDS",
+                   help=f"the whole recognition's time (default {DEFAULT_DEADLINE:g}); cost-difference answers "
+                        "with bounds for the costs its searches did not finish by then")
+    p.add_argument("--threshold", type=rational, default=Fraction(0), metavar="T",
+                   help="with landmark, landmark-uniqueness, relaxed-plan: most likely = every goal scoring at least "
+                        "the best score minus T (default 0, in [0, 1])")
     p.add_argument("--beta", type=rational, default=Fraction(1), metavar="B",
                    help="with cost-difference: P(O|G) = 1 / (1 + exp(B * delta)) (default 1, must be > 0)")
     p.add_argument("--priors", metavar="FILE", help="with cost-difference: '<probability> <goal>' per line (default: uniform)")

@@ -9,6 +9,7 @@ import shlex
 import shutil
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 from ..engines.protocol import make_engine, supports
@@ -28,8 +29,8 @@ from ..scenario.loading import load, load_scenario
 from ..scenario.system import ScenarioSystem
 from ..verify.crosscheck import crosscheck, crosscheck_early
 from ..verify.reproduce import TABLES, reproduce
-from ..vocabulary import CROSSCHECK_ENGINES, AspEncoding, EngineName, Mode, PictureFormat, RecognitionMethod, count, words
-from .common import answer, hint_path, inside_slice, slice_states, shown, conventions_of, with_settings, lookahead_of, pipeline_of, print_json, start_of, write_output
+from ..vocabulary import CROSSCHECK_ENGINES, AspEncoding, EngineName, Mode, PictureFormat, count, words
+from .common import answer, hint_path, incomplete, inside_slice, slice_states, shown, conventions_of, with_settings, lookahead_of, pipeline_of, print_json, start_of, write_output
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -121,15 +122,23 @@ def _planned(pipeline) -> str:
 
 
 def cmd_recognize(args: argparse.Namespace) -> int:
+    started = time.monotonic()
     given = [None if f is None else str(resolve(f)) for f in (args.domain, args.problem, args.goals, args.observations,
                                                               args.priors)]  # a built-in example's files by name
     domain, problem, goals, observations, priors = given
+    if not 0 <= args.threshold <= 1:
+        raise InputError(None, "--threshold", f"must be in [0, 1], got {args.threshold}")
     result = recognize_files(domain, problem, goals, observations, args.planner, args.planner_timeout, args.method,
-                             args.beta, priors)
+                             args.beta, priors, args.deadline, args.threshold, started)
+    for note in result.get("reader_notes", ()):
+        print(one_line(f"proactive: note: {domain}: {note}"), file=sys.stderr)
     if args.json:
         print_json(result)
     else:
         print(fill("\n".join(recognition_lines(result))))
+    if result.get("complete") is False:
+        return incomplete(f"no bound for some costs within --deadline {args.deadline:g} s (their goals' posterior "
+                          "is not meaningful); give more time")
     return ExitCode.OK
 
 
@@ -162,10 +171,10 @@ def cmd_crosscheck(args: argparse.Namespace) -> int:
     if early:
         if loaded.scenario is None:
             raise InputError(loaded.source, "--mode", "the early mode needs a scenario directory (goals, PDDL)")
-        if loaded.scenario.recognition is RecognitionMethod.COST_DIFFERENCE:
+        if loaded.scenario.recognition.reads_history:
             raise InputError(loaded.source, "--mode", "the early crosscheck recognises at each state alone; [hirr] "
-                                                      "method = cost-difference reads the human's actions off an "
-                                                      "observed run (use shortest-plan)")
+                                                      f"method = {loaded.scenario.recognition} reads the human's "
+                                                      "actions off an observed run (use shortest-plan)")
         # Sigma_I is derived from the scenario: the factored encoding, which reads its rules, becomes the explicit one
         names = list(dict.fromkeys(EngineName.ASP if n == EngineName.ASP_FACTORED else n for n in names))
         with Progress(len(states), "crosscheck") as progress:

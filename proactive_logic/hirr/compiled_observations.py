@@ -4,8 +4,9 @@ the fallback of a cost-difference search that outgrows its node budget.
 One job: a grounded task, a state, a goal and an ordered observation
 sequence O = o_1 ... o_m become a task in Fast Downward's translator output
 format (SAS+) whose cheapest plan costs c(G, O) (goal ``k_m``) or
-c(G, not O) (goal ``not k_m``); ``fast-downward-opt``'s search (A* with
-LM-cut) answers it in a private temporary directory.  The task is ground
+c(G, not O) (goal ``not k_m``); Fast Downward's search binary answers it in a
+private temporary directory: A* with LM-cut for a cheapest plan (or a lower
+bound when cut short), greedy best-first search with FF for a plan fast.  The task is ground
 already: written as PDDL, Fast Downward's translator took 8–27 s to ground
 it again (depots, 5,716 actions) where its search took 0.1 s.
 
@@ -28,16 +29,17 @@ import os
 import re
 import signal
 import subprocess
-import sys
+import tempfile
 import time
 from pathlib import Path
+from typing import Iterable, Sequence
 
 from .grounded import GroundTask, PlanAnswer
 
 # Fast Downward's driver exit codes (driver/returncodes.py); A* stops at its first, optimal, plan
 SOLVED = (0,)
 UNSOLVABLE = (10, 11)  # proved by the translator or by the search
-OUT_OF_TIME = (21, 23)
+OUT_OF_TIME = (12, 21, 23)  # 12: the search's own max_time reached (an incomplete search that stopped)
 
 
 def write(task: GroundTask, start: list[int], goal: tuple[list[int], list[int]],
@@ -97,22 +99,46 @@ def kill_group(process: subprocess.Popen | None) -> None:
             stream.close()
 
 
+OPTIMAL = "astar(lmcut(){limit})"
+"""A* with LM-cut: a plan it finds is a cheapest one; cut by its time limit,
+the last f-layer it reached is a lower bound (LM-cut is admissible, so no
+plan is cheaper than an f value A* takes from its open list)."""
+SATISFICING = "lazy_greedy([ff()], preferred=[ff()]{limit})"
+"""Greedy best-first search with the FF heuristic: a plan fast, an upper bound only."""
+_F_LAYER = re.compile(r"^\[t=[^\]]*\] f = (\d+)|^f = (\d+)", re.M)
+_INITIAL_H = re.compile(r"Initial heuristic value for lmcut: (\d+)")
+
+
+def downward_binary() -> Path:
+    """Fast Downward's search binary as up-fast-downward installs it (its driver
+    only passes a translated task to it on standard input)."""
+    root = importlib.resources.files("up_fast_downward").joinpath("downward")
+    for name in ("downward", "downward.exe"):
+        candidate = Path(str(root)) / "builds" / "release" / "bin" / name
+        if candidate.is_file():
+            return candidate
+    raise RuntimeError(f"Fast Downward's search binary is not under {root}/builds/release/bin")
+
+
 def solve(task: GroundTask, start: list[int], goal: tuple[list[int], list[int]],
-          obs_ids: tuple[frozenset[int], ...], must: bool, timeout: float, directory: Path) -> PlanAnswer:
-    """c(G, O) (``must``) or c(G, not O) by ``fast-downward-opt`` on the compiled task,
-    run in ``directory`` (the caller's private one).  Raises ``RuntimeError`` when
-    Fast Downward fails; a run cut by ``timeout`` is status ``budget``."""
+          obs_ids: tuple[frozenset[int], ...], must: bool, timeout: float, directory: Path,
+          search: str = OPTIMAL) -> PlanAnswer:
+    """c(G, O) (``must``) or c(G, not O) by Fast Downward's search on the compiled
+    task, run in ``directory`` (the caller's private one): with :data:`OPTIMAL`
+    a cheapest plan (``solved``) or, cut by ``timeout``, ``budget`` with the
+    lower bound reached; with :data:`SATISFICING` a plan is ``budget`` with
+    its cost as ``upper``.  Raises ``RuntimeError`` when Fast Downward fails."""
     t0 = time.perf_counter()
     sas, costs = write(task, start, goal, obs_ids, must, directory)
     plan_file = directory / "plan"
-    driver = importlib.resources.files("up_fast_downward").joinpath("downward/fast-downward.py")
-    with importlib.resources.as_file(driver) as script:
-        command = [sys.executable, str(script), "--plan-file", str(plan_file), "--log-level", "warning",
-                   str(sas), "--search", "astar(lmcut())"]
-        process = subprocess.Popen(command, cwd=directory, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                   text=True, start_new_session=True)
+    limit = max(timeout, 0.01)
+    command = [str(downward_binary()), "--search", search.format(limit=f", max_time={limit:.2f}"),
+               "--internal-plan-file", str(plan_file)]
+    with sas.open("rb") as given:
+        process = subprocess.Popen(command, cwd=directory, stdin=given, stdout=subprocess.PIPE,
+                                   stderr=subprocess.PIPE, text=True, start_new_session=True)
         try:
-            out, err = process.communicate(timeout=max(timeout, 0.01))
+            out, err = process.communicate(timeout=limit + 0.5)  # its own limit first, ours as the last word
         except subprocess.TimeoutExpired:
             kill_group(process)
             return PlanAnswer("budget", None, None, 0, time.perf_counter() - t0)
@@ -123,10 +149,44 @@ def solve(task: GroundTask, start: list[int], goal: tuple[list[int], list[int]],
     if process.returncode in UNSOLVABLE:
         return PlanAnswer("unsolvable", None, None, 0, seconds)
     if process.returncode in OUT_OF_TIME:
-        return PlanAnswer("budget", None, None, 0, seconds)
+        return PlanAnswer("budget", None, None, 0, seconds, _lower_bound(out) if search == OPTIMAL else None)
     if process.returncode not in SOLVED or not plan_file.is_file():
         last = next((line for line in reversed((err + out).splitlines()) if line.strip()), "")
         raise RuntimeError(f"Fast Downward exited with {process.returncode}" + (f": {last.strip()}" if last else ""))
     names = re.findall(r"^\((\S+?)\s*\)", plan_file.read_text(), re.M)
     plan = tuple(task.actions[int(re.match(r"a(\d+)", n).group(1))].name for n in names)
-    return PlanAnswer("solved", sum(costs[n] for n in names), plan, 0, seconds)
+    cost = sum(costs[n] for n in names)
+    if search == OPTIMAL:
+        return PlanAnswer("solved", cost, plan, 0, seconds)
+    return PlanAnswer("budget", None, plan, 0, seconds, None, cost)
+
+
+def _lower_bound(output: str) -> int | None:
+    """The last f-layer A* reported, else LM-cut's value of the initial state."""
+    layers = [int(a or b) for a, b in _F_LAYER.findall(output)]
+    if layers:
+        return layers[-1]
+    found = _INITIAL_H.search(output)
+    return int(found.group(1)) if found else None
+
+
+def solve_query(task: GroundTask, state: Iterable[str], goal_pos: Iterable[str], goal_neg: Iterable[str],
+                observations: Sequence[str], must: bool, timeout: float, search: str = OPTIMAL) -> PlanAnswer:
+    """:func:`solve` for a query in the in-process search's terms (atoms and
+    action names), in a private temporary directory; the cases the search
+    decides without a plan (a goal with p and not p, an observation no
+    action produces) answered here."""
+    state = frozenset(state)
+    goal = task.goal_indices(goal_pos, goal_neg, state)
+    obs_ids = task.observed_ops(observations)
+    if goal is None or set(goal[0]) & set(goal[1]):
+        return PlanAnswer("unsolvable", None, None, 0, 0.0)
+    if must and not all(obs_ids):
+        return PlanAnswer("unsolvable", None, None, 0, 0.0)  # an observation no action produces is never embedded
+    if not must and not obs_ids:
+        return PlanAnswer("unsolvable", None, None, 0, 0.0)  # every plan embeds the empty sequence
+    if not must and not all(obs_ids):
+        obs_ids, must = (), True  # no plan embeds them: c(G, not O) = c(G)
+    goal = (sorted(set(goal[0])), sorted(set(goal[1])))
+    with tempfile.TemporaryDirectory(prefix="proactive-planner-") as here:
+        return solve(task, task.state_indices(state), goal, obs_ids, must, timeout, Path(here), search)

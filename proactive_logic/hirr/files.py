@@ -1,13 +1,17 @@
 """``proactive recognize``: intention recognition on PDDL domains as third parties write them.
 
 GOALS: one goal per line, a conjunction of ground literals in PDDL syntax,
-``(made_breakfast)`` or ``(and (taken bread) (not (hungry me)))``; blank lines
-and lines starting with ``;`` are skipped.  OBS: one ground action per line,
+``(made_breakfast)`` or ``(and (taken bread) (not (hungry me)))``, or atoms
+separated by commas as the public goal-recognition benchmark's ``hyps.dat``
+writes them, ``(at p1 c3), (at p2 c1)``; blank lines and lines starting with
+``;`` are skipped.  OBS: one ground action per line,
 ``(take bread)`` or ``take(bread)``; each is checked alone (its arity and
 the types of its objects), nothing else is grounded for it.  With
 ``--method shortest-plan`` (the paper's) they are applied in order from the
-problem's initial state; with ``--method cost-difference`` they are an
-ordered subsequence of the human's plan, with gaps (:mod:`.posterior`).
+problem's initial state; with the other methods (``cost-difference``,
+``landmark``, ``landmark-uniqueness``, ``relaxed-plan``) they are an
+ordered subsequence of the human's plan, with gaps, from the initial state
+(:mod:`.posterior`, :mod:`.heuristic_recognition`).
 PRIORS (``--priors``): ``<probability> <goal>`` per line.  Every domain
 action is taken to be the human's.
 """
@@ -27,12 +31,16 @@ from ..model.atoms import ground_text, split_atom
 from ..model.system import Goal, Literal
 from ..progress import Progress
 from ..scenario.pddl import GroundAction, PddlModel
+from ..scenario.pddl_data import UNIFIED_PLANNING
 from ..vocabulary import RecognitionMethod
 from .planner import Planner
+from .anytime import Deadline
+from .heuristic_recognition import heuristic_recognition
 from .posterior import cost_difference_recognition
 from .recognition import recognize
 
 _TOKEN = re.compile(r"\(|\)|[^\s()]+")
+_COMMAS = re.compile(r"\)\s*,\s*\(")
 MAX_GOALS = 500
 """The most goals a goals file may list."""
 MAX_NESTING = 32
@@ -102,6 +110,8 @@ def read_goals(path: str | Path, pddl: PddlModel) -> tuple[Goal, ...]:
     goals = []
     seen: dict[str, int] = {}
     for number, text in _entries(path):
+        if _COMMAS.search(text):  # the public benchmark's hyps.dat: "(at a b), (at c d)" is a conjunction
+            text = f"(and {text.replace(',', ' ')})"
         try:
             literals = _literals(_sexp(text), pddl)
         except ValueError as error:
@@ -183,25 +193,42 @@ def read_priors(path: str | Path, goals: tuple[Goal, ...]) -> dict[str, Fraction
     return {g: p / total for g, p in priors.items()}
 
 
+DEFAULT_DEADLINE = 60.0
+"""``recognize --deadline``'s default: the seconds a whole recognition may take."""
+
+
 def recognize_files(domain: str, problem: str, goals_file: str, observations: str | None,
                     planner_name: str, timeout: float, method: str = RecognitionMethod.SHORTEST_PLAN,
-                    beta: Fraction = Fraction(1), priors_file: str | None = None) -> dict:
-    """``proactive recognize``: the JSON document (see the README)."""
+                    beta: Fraction = Fraction(1), priors_file: str | None = None,
+                    deadline: float = DEFAULT_DEADLINE, threshold: Fraction = Fraction(0),
+                    started: float | None = None) -> dict:
+    """``proactive recognize``: the JSON document (see the README).  ``deadline``
+    counts from ``started`` (a ``time.monotonic()`` instant; default: now)."""
+    due = Deadline.after(deadline, started)
     pddl = PddlModel.load(Path(domain), Path(problem))
     goals = read_goals(goals_file, pddl)
-    planner = Planner(pddl, tuple(pddl.actions), planner_name, timeout, goals=goals)
-    if RecognitionMethod(method) is RecognitionMethod.COST_DIFFERENCE:
+    method = RecognitionMethod(method)
+    if priors_file and method is not RecognitionMethod.COST_DIFFERENCE:
+        raise InputError(None, "--priors", "priors belong to --method cost-difference")
+    if threshold and not method.heuristic:
+        raise InputError(None, "--threshold", "a threshold belongs to the landmark and relaxed-plan methods")
+    planner = Planner(pddl, tuple(pddl.actions), planner_name, min(timeout, deadline), goals=goals)
+    reader = {} if pddl.data.reader == UNIFIED_PLANNING else {"reader": pddl.data.reader,
+                                                              "reader_notes": list(pddl.data.notes)}
+    if method.reads_history:
         observed = read_observations(observations, pddl) if observations else ()
+        names = tuple(o[1] for o in observed)
+        if method.heuristic:
+            result = heuristic_recognition(planner.task_for(pddl.initial_atoms, goals, names), goals,
+                                           pddl.initial_atoms, names, method, threshold, goals_file)
+            return {**result.to_json(), **reader}
         priors = read_priors(priors_file, goals) if priors_file else None
         with Progress(len(goals), "recognize") as progress:
-            result = cost_difference_recognition(planner, goals, pddl.initial_atoms, tuple(o[1] for o in observed),
-                                                 beta, priors, progress)
-        return result.to_json()
-    if priors_file:
-        raise InputError(None, "--priors", "priors belong to --method cost-difference")
+            result = cost_difference_recognition(planner, goals, pddl.initial_atoms, names, beta, priors, progress, due)
+        return {**result.to_json(), **reader}
     state = apply_observations(observations, pddl) if observations else pddl.initial_atoms
     with Progress(len(goals), "recognize") as progress:
-        rec = recognize(planner, goals, state, progress)
+        rec = recognize(planner, goals, state, progress, due)
     return {
         "method": RecognitionMethod.SHORTEST_PLAN,
         "plan_lengths": rec.plan_lengths,
@@ -209,4 +236,5 @@ def recognize_files(domain: str, problem: str, goals_file: str, observations: st
         "intention": rec.intention,
         "plan": list(rec.plan),
         "next_action": rec.next_action,
+        **reader,
     }

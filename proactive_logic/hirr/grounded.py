@@ -163,12 +163,18 @@ class GroundTask:
 
 @dataclass(frozen=True)
 class PlanAnswer:
-    """Result of an exact optimal search."""
+    """Result of a search: ``solved`` (``plan`` is a cheapest one, of ``cost``),
+    ``unsolvable`` (proved), or ``budget`` (stopped by its budget or time):
+    then ``lower`` is a proved lower bound on the cheapest cost when the
+    search has one, and ``upper`` the cost of the cheapest plan it found
+    (``plan``), not proved cheapest."""
     status: Literal["solved", "unsolvable", "budget"]
     cost: int | None
     plan: tuple[str, ...] | None
     expanded: int
     seconds: float
+    lower: int | None = None
+    upper: int | None = None
 
 
 

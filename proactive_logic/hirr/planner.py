@@ -38,13 +38,13 @@ import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from enum import Enum
-from pathlib import Path
 from typing import Iterator, Sequence
 
 from ..errors import SolverError, SolverTimeout, SolverUnsupported
 from ..model.atoms import split_atom
 from ..model.system import Atoms, Goal
 from ..scenario.pddl import PddlModel
+from ..scenario.pddl_data import UNIFIED_PLANNING
 from .cost_difference import cost_with_observations, cost_without_observations
 from .fd_translate import Unsupported
 from . import compiled_observations
@@ -166,10 +166,7 @@ class Planner:
             start = time.perf_counter()
             self.stats.queries += 1
             try:
-                task = self._grounded(pddl_state, _targets(goal, observations))
-                if task is None:
-                    raise SolverUnsupported(f"planner {self.name} (goal {goal.name})",
-                                            f"observations compiled into the task need the in-process planner: {self._unsupported}")
+                task = self.observed_task(pddl_state, goal, observations)
                 pos, neg = _goal_atoms(goal)
                 answers = []
                 budget = sys.maxsize if task.conditional else min(self.node_budget, OBSERVED_NODE_BUDGET)
@@ -184,6 +181,25 @@ class Planner:
             finally:
                 self.stats.seconds += time.perf_counter() - start
         return found
+
+    def observed_task(self, state: Atoms, goal: Goal, observations: Sequence[str]) -> GroundTask:
+        """The grounded task that serves c(G, O) and c(G, not O) from ``state``."""
+        task = self._grounded(self.pddl_state(state), _targets(goal, observations))
+        if task is None:
+            raise SolverUnsupported(f"planner {self.name} (goal {goal.name})",
+                                    f"observations compiled into the task need the in-process planner: {self._unsupported}")
+        return task
+
+    def task_for(self, state: Atoms, goals: Sequence[Goal], observations: Sequence[str]) -> GroundTask:
+        """The grounded task that serves every goal and the observations from ``state``
+        (the landmark and relaxed-plan methods read it)."""
+        need = _targets(goals[0], observations) if goals else _targets(Goal("", ()), observations)
+        for goal in goals[1:]:
+            need |= _targets(goal)
+        task = self._grounded(self.pddl_state(state), need)
+        if task is None:
+            raise SolverUnsupported(f"planner {self.name}", f"this method needs the in-process grounding: {self._unsupported}")
+        return task
 
     # -- in-process ---------------------------------------------------------------------
     def _grounded(self, state: Atoms, need: Targets) -> GroundTask | None:
@@ -242,6 +258,12 @@ class Planner:
         except (UngroundedAtom, ValueError):
             return False
 
+    def _exact_answer(self, answer: PlanAnswer, goal: Goal, start: float) -> PlanResult:
+        cost = self._exact(answer, goal, start)
+        if cost is None:
+            return PlanResult(goal.name, PlanStatus.UNSOLVABLE, None)
+        return PlanResult(goal.name, PlanStatus.SOLVED, answer.plan, cost)
+
     def _exact(self, answer: PlanAnswer, goal: Goal, start: float) -> int | None:
         if answer.status == "budget":
             spent = time.perf_counter() - start
@@ -260,6 +282,9 @@ class Planner:
                 return PlanResult(goal.name, PlanStatus.SOLVED, answer.plan, answer.cost)
             if answer.status == "unsolvable":
                 return PlanResult(goal.name, PlanStatus.UNSOLVABLE, None)
+            if self.pddl.data.reader != UNIFIED_PLANNING:  # unified-planning cannot read it: the task as grounded
+                answer = self._exact_answer(self._compiled_fast_downward(task, state, goal, (), True, start), goal, start)
+                return answer
             self.stats.fallbacks += 1
         left = self.timeout - (time.perf_counter() - start)
         if left <= 0:
@@ -270,25 +295,19 @@ class Planner:
 
     def _compiled_fast_downward(self, task: GroundTask, state: Atoms, goal: Goal, observations: Sequence[str],
                                 must: bool, start: float) -> PlanAnswer:
-        """A cost-difference search past its node budget, handed to ``fast-downward-opt``
+        """A search past its node budget, handed to Fast Downward's A* with LM-cut
         with the observations compiled into the task (:mod:`.compiled_observations`)
         and the time left; the search's own answer (out of budget) when Fast
         Downward cannot take the task (conditional effects)."""
-        where = f"planner {FAST_DOWNWARD} (goal {goal.name}, observations compiled)"
+        where = f"planner {FAST_DOWNWARD} (goal {goal.name}" + (", observations compiled)" if observations else ")")
         left = self.timeout - (time.perf_counter() - start)
-        if left <= 0:
+        if left <= 0 or task.conditional:
             return PlanAnswer("budget", None, None, 0, time.perf_counter() - start)
         pos, neg = _goal_atoms(goal)
-        goal_ids = task.goal_indices(pos, neg, state)
-        obs_ids = task.observed_ops(observations)
-        if goal_ids is None or set(goal_ids[0]) & set(goal_ids[1]) or (must and not all(obs_ids)):
-            return PlanAnswer("unsolvable", None, None, 0, 0.0)  # a goal with p and not p, or an impossible observation
-        goal_ids = (sorted(set(goal_ids[0])), sorted(set(goal_ids[1])))
         self.stats.fallbacks += 1
         self.stats.calls += 1
         try:
-            with tempfile.TemporaryDirectory(prefix="proactive-planner-") as here:
-                return compiled_observations.solve(task, task.state_indices(state), goal_ids, obs_ids, must, left, Path(here))
+            return compiled_observations.solve_query(task, state, pos, neg, observations, must, left)
         except (RuntimeError, OSError) as error:
             raise SolverError(where, f"failed: {error}") from None
 

@@ -27,14 +27,16 @@ from fractions import Fraction
 
 from ..model.des_change import DesChange
 from ..model.opportunity import Opportunity
-from ..errors import ModelError
+from ..errors import ModelError, SolverTimeout
 from ..exact import ONE
 from ..progress import Progress
 from ..model.system import Atoms, Goal
+from .anytime import Deadline
 from .planner import Planner, PlanResult, PlanStatus
+from .heuristic_recognition import heuristic_recognition
 from .posterior import cost_difference_recognition
 from ..model.atoms import split_atom
-from ..vocabulary import COLLECTIVE, Source
+from ..vocabulary import COLLECTIVE, RecognitionMethod, Source
 from ..scenario.pddl import PddlModel
 
 @dataclass(frozen=True)
@@ -58,8 +60,19 @@ class Recognition:
         return self.plan[0] if self.plan else None
 
 
-def recognize(planner: Planner, goals: tuple[Goal, ...], state: Atoms, progress: Progress | None = None) -> Recognition:
-    plans = tuple(planner.shortest_plan(state, g) for g in Progress.each_of(progress, goals, lambda g: g.name))
+def recognize(planner: Planner, goals: tuple[Goal, ...], state: Atoms, progress: Progress | None = None,
+              deadline: Deadline | None = None) -> Recognition:
+    """Algorithm 1's recognition: the unique goal of cheapest remaining plan.  With
+    ``deadline`` each goal's search has at most the time left (a search it cuts
+    raises :class:`~proactive_logic.errors.SolverTimeout`: the rule needs exact costs)."""
+    def plan(goal: Goal) -> PlanResult:
+        if deadline is not None:
+            if deadline.left() <= 0:
+                raise SolverTimeout(f"recognize (goal {goal.name})", f"no time left within --deadline {deadline.seconds:g} s")
+            planner.timeout = min(planner.timeout, deadline.left())
+        return planner.shortest_plan(state, goal)
+
+    plans = tuple(plan(g) for g in Progress.each_of(progress, goals, lambda g: g.name))
     open_plans = [p for p in plans if p.status is PlanStatus.SOLVED]
     if not open_plans:
         return Recognition(plans, None, ())
@@ -93,16 +106,21 @@ def observed_actions(pddl: PddlModel, human_actions: tuple[str, ...], history: t
     return tuple(seen)
 
 
-def recognize_by_cost_difference(planner: Planner, goals: tuple[Goal, ...], state: Atoms,
-                                 history: tuple[Atoms, ...]) -> Recognition:
-    """Algorithm 1 with Ramírez and Geffner's posterior in place of the shortest
-    plan: the observations are the human's actions seen along ``history`` (the
-    run up to ``state``), the posterior is over plans from the run's first
-    state, and the intention is the unique most likely goal; its plan is the
-    cheapest from ``state``."""
+def recognize_from_observations(planner: Planner, goals: tuple[Goal, ...], state: Atoms,
+                                history: tuple[Atoms, ...],
+                                method: RecognitionMethod = RecognitionMethod.COST_DIFFERENCE) -> Recognition:
+    """Algorithm 1 with a recogniser that reads the human's actions in place of
+    the shortest plan (``[hirr] method``: Ramírez and Geffner's posterior, or
+    one of the fast recognisers of :mod:`.heuristic_recognition`): the
+    observations are the human's actions seen along ``history`` (the run up
+    to ``state``), read from the run's first state, and the intention is the
+    unique most likely goal; its plan is the cheapest from ``state``."""
     start = history[0] if history else state
     observations = observed_actions(planner.pddl, planner.human_actions, history)
-    ranked = cost_difference_recognition(planner, goals, start, observations)
+    if method.heuristic:
+        ranked = heuristic_recognition(planner.task_for(start, goals, observations), goals, start, observations, method)
+    else:
+        ranked = cost_difference_recognition(planner, goals, start, observations)
     plans = tuple(planner.shortest_plan(state, g) for g in goals)
     chosen = next((p for p in plans if p.goal == ranked.intention), None)
     if chosen is None or chosen.status is not PlanStatus.SOLVED:

@@ -247,9 +247,9 @@ def _run(task, comp, start, gp, gn, obs, rest, node_budget, time_budget, t0) -> 
             out.append(task.actions[k].name)
         return tuple(reversed(out))
 
-    def done(status, key=None, cost=None):
+    def done(status, key=None, cost=None, lower=None):
         plan = plan_of(key) if key is not None else None
-        return PlanAnswer(status, cost, plan, expanded, time.perf_counter() - t0)
+        return PlanAnswer(status, cost, plan, expanded, time.perf_counter() - t0, lower)
 
     def step(key: int, k_op: int) -> int:
         if obs is None:
@@ -282,8 +282,8 @@ def _run(task, comp, start, gp, gn, obs, rest, node_budget, time_budget, t0) -> 
         while frontier:
             key, g = frontier.popleft()
             expanded += 1
-            if expanded > node_budget or (expanded & 1023 == 0 and time.perf_counter() > deadline):
-                return done("budget")
+            if expanded > node_budget or (expanded & 63 == 0 and time.perf_counter() > deadline):
+                return done("budget", lower=g + c)  # every state of depth <= g was generated, and none is a goal
             for nk, _c, k_op in moves(key):
                 if nk in parent:
                     continue
@@ -296,14 +296,14 @@ def _run(task, comp, start, gp, gn, obs, rest, node_budget, time_budget, t0) -> 
     heap = [(rest[start >> n] if rest else 0, 0, 0, start)]  # (g + h, discovery order, g, key): equal ones in the order found
     found = 0
     while heap:
-        _, _, g, key = heapq.heappop(heap)
+        f, _, g, key = heapq.heappop(heap)
         if dist[key] < g:
             continue
         if is_goal(key):
             return done("solved", key, g)
         expanded += 1
-        if expanded > node_budget or (expanded & 1023 == 0 and time.perf_counter() > deadline):
-            return done("budget")
+        if expanded > node_budget or (expanded & 63 == 0 and time.perf_counter() > deadline):
+            return done("budget", lower=f)  # the heuristic is consistent: no plan is cheaper than a popped f
         for nk, c, k_op in moves(key):
             ng = g + c
             old = dist.get(nk)

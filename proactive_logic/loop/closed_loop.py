@@ -51,7 +51,7 @@ from ..ltlf.semantics import Observation
 from ..model.slice import ExplicitSlice, outside_slice
 from ..model.system import DynamicSystem, StateKey
 from ..model.atoms import names_action
-from ..vocabulary import PolicyName, RecognitionMethod, words
+from ..vocabulary import PolicyName, words
 from ..pipeline.activity import activity, decision_activity
 from ..pipeline.decision import Pipeline
 
@@ -113,8 +113,8 @@ class ClosedLoop:
         self.pipeline = pipeline
         self.ignorable = frozenset(ignorable)
         self.observe_intention = observe_intention and pipeline is not None
-        if policy.uses_hirr and pipeline is not None and pipeline.scenario.recognition is RecognitionMethod.COST_DIFFERENCE:
-            raise ModelError("policy", f"policy {policy.name}: [hirr] method = cost-difference reads the human's actions "
+        if policy.uses_hirr and pipeline is not None and pipeline.scenario.recognition.reads_history:
+            raise ModelError("policy", f"policy {policy.name}: [hirr] method = {pipeline.scenario.recognition} reads the human's actions "
                                        "off an observed run; the closed loop decides from states alone (use shortest-plan)")
         if policy.uses_hirr and pipeline is None:
             raise ModelError("policy", f"policy {policy.name} needs a scenario with goals and a PDDL domain")

@@ -25,13 +25,13 @@ from typing import Mapping
 from ..model.opportunity import Evaluation, Opportunity, evaluation_from_pool
 from ..engines.reference import ReferenceEngine
 from ..hirr.recognition import (
-    Proposal, Recognition, hirr_opportunity, propose, recognize, recognize_by_cost_difference
+    Proposal, Recognition, hirr_opportunity, propose, recognize, recognize_from_observations
 )
 from ..model.system import Atoms, Goal
 from ..hirr.planner import DEFAULT_PLANNER, DEFAULT_TIMEOUT, Planner
 from ..scenario.spec import Scenario
 from ..scenario.system import ScenarioSystem
-from ..vocabulary import COLLECTIVE, Mode, RecognitionMethod, Source
+from ..vocabulary import COLLECTIVE, Mode, Source
 from .early import Intention, IntentionModel, early_lookahead, help_action
 from ..engines.protocol import engine_like
 
@@ -142,8 +142,8 @@ class Pipeline:
         sc = self.scenario
         party = party or self.parties[0]
         planner = self.planners[party.name]
-        if sc.recognition is RecognitionMethod.COST_DIFFERENCE:
-            recognition = recognize_by_cost_difference(planner, party.goals, state, history or (state,))
+        if sc.recognition.reads_history:
+            recognition = recognize_from_observations(planner, party.goals, state, history or (state,), sc.recognition)
         else:
             recognition = recognize(planner, party.goals, state)
         proposal = propose(sc.pddl, sc.robot_actions, party.goals, state, recognition, party.name)
@@ -191,7 +191,7 @@ class Pipeline:
 
     def early_model(self, state: Atoms, lookahead: int, history: tuple[Atoms, ...] = ()) -> tuple[IntentionModel, int, dict]:
         """``Sigma_I`` at ``state``, its K, and each party's recognition and proposal there (:mod:`.early`)."""
-        key = (state, lookahead, history if self.scenario.recognition is RecognitionMethod.COST_DIFFERENCE else ())
+        key = (state, lookahead, history if self.scenario.recognition.reads_history else ())
         cached = self._models.get(key)
         if cached is None:
             found = self.recognize_all(state, history)

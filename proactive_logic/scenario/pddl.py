@@ -1,4 +1,5 @@
-"""PDDL domains and problems, read with unified-planning's ``PDDLReader``.
+"""PDDL domains and problems, read with unified-planning's ``PDDLReader``
+(or Fast Downward's translator where that refuses them: :mod:`.pddl_fd`).
 
 What a scenario takes from PDDL: the typed objects, the predicates (which
 atoms exist), the initial state, and the actions with their parameters,
@@ -13,16 +14,17 @@ from __future__ import annotations
 import hashlib
 import itertools
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable, Iterator
 
-from ..errors import InputError, UnsupportedInput
+from ..errors import InputError, UnsupportedInput, excerpt
 from ..io.files import is_dir, is_file, note_input
 from ..model.atoms import ground_text, split_atom
 from ..vocabulary import count
 from .pddl_features import check_features, check_requirements, pddl_text
-from .pddl_data import Expr, PddlData, action_costs, cached, expression_text as _text, from_problem, light_environment
+from .pddl_fd import ParserRefuses, read_with_fast_downward
+from .pddl_data import UNIFIED_PLANNING, Expr, PddlData, action_costs, cached, expression_text as _text, from_problem, light_environment
 
 StateTest = Callable[[frozenset[str]], bool]
 _LOADED: dict[tuple[str, str, str, str], "PddlModel"] = {}
@@ -119,7 +121,9 @@ class PddlModel:
         light environment (:func:`~.pddl_data.light_environment`: 0.4 s instead of 2 s);
         if that fails in any way the reader runs again in unified-planning's
         own environment, whose outcome (a problem, or the error we report) is
-        the one that counts."""
+        the one that counts.  Where unified-planning refuses the files (a
+        parse error, numeric functions) and Fast Downward's translator reads
+        them, the translator's reading is used (:mod:`.pddl_fd`)."""
         from unified_planning.io import PDDLReader
 
         domain_text, problem_text = pddl_text(domain), pddl_text(problem)
@@ -131,14 +135,30 @@ class PddlModel:
         except Exception:  # noqa: BLE001 -- any failure: the full reader decides, and words the error
             pass
         if parsed is None:
-            parsed = self._problem = self._parse(PDDLReader, domain, problem)
+            try:
+                parsed = self._problem = self._parse(PDDLReader, domain, problem)
+            except InputError as refused:
+                return self._fast_downward(domain, problem, refused)
         self._check_domain_name(domain_text, problem_text)
         check_features(parsed, self.domain_file, self.problem_file)
         for fluent in parsed.fluents:
             if not fluent.type.is_bool_type():
-                raise UnsupportedInput(self.domain_file, f"function {fluent.name}",
-                                       "numeric fluents are not supported (only Boolean predicates)")
+                return self._fast_downward(domain, problem, UnsupportedInput(
+                    self.domain_file, f"function {fluent.name}",
+                    "numeric fluents are not supported (only Boolean predicates, and static functions in action costs)"))
         return from_problem(parsed, _type_name, action_costs(parsed, self.domain_file))
+
+    def _fast_downward(self, domain: Path, problem: Path, refused: InputError) -> PddlData:
+        """Fast Downward's reading of files unified-planning refused; ``refused`` when
+        its parser refuses them too (what it reads and the toolkit does not take is
+        refused in its own words)."""
+        try:
+            data = read_with_fast_downward(domain, problem)
+        except ParserRefuses:
+            raise refused from None
+        why = " ".join(p for p in (refused.place, refused.problem) if p)
+        return replace(data, notes=(f"read by Fast Downward's translator: unified-planning's reader refuses the "
+                                    f"files ({excerpt(why, 120)})", *data.notes))
 
     @property
     def problem(self):
@@ -146,6 +166,10 @@ class PddlModel:
         ``fast-downward-opt`` planner needs it; nothing else does)."""
         if self._problem is None:
             from unified_planning.io import PDDLReader
+
+            if self.data.reader != UNIFIED_PLANNING:
+                raise UnsupportedInput(self.domain_file, None, "this planner needs unified-planning's reading, which "
+                                       "refuses these files (read by Fast Downward's translator): use --planner in-process")
 
             self._problem = self._parse(PDDLReader, Path(self.domain_file), Path(self.problem_file))
         return self._problem

@@ -38,7 +38,9 @@ from typing import Any, Callable
 from ..errors import UnsupportedInput
 
 Expr = tuple
-FORMAT_VERSION = "proactive-logic/pddl-data@1"
+FORMAT_VERSION = "proactive-logic/pddl-data@2"
+UNIFIED_PLANNING = "unified-planning"
+"""The reader's name in :attr:`PddlData.reader` (the other: :data:`~.pddl_fd.READER`)."""
 
 
 @dataclass(frozen=True)
@@ -70,7 +72,9 @@ class PddlData:
     objects_by_type: dict[str, tuple[str, ...]]
     initial_atoms: frozenset[str]
     actions: dict[str, ActionData]
-    action_costs: dict[str, int] | None
+    action_costs: dict[str, int] | None   # None: unit costs, or costs known only when grounded (static functions)
+    reader: str = UNIFIED_PLANNING        # or pddl_fd.READER: which parser read the files
+    notes: tuple[str, ...] = ()           # what the reader did that a user should know (one line each)
 
 
 def light_environment():
@@ -202,6 +206,8 @@ def to_json(data: PddlData) -> dict:
                      "effects": [[e.fluent, e.value, e.condition, e.text] for e in a.effects]}
                     for a in data.actions.values()],
         "action_costs": data.action_costs,
+        "reader": data.reader,
+        "notes": list(data.notes),
     }
 
 
@@ -274,9 +280,12 @@ def from_json(raw: dict) -> PddlData:
     objects = raw["objects"]
     if not all(isinstance(v, str) for v in objects.values()):
         raise ValueError("not typed objects")
+    if not isinstance(raw["reader"], str):
+        raise ValueError("not a reader")
     return PddlData({k: _strings(v) for k, v in raw["predicates"].items()}, dict(objects),
                     {k: _strings(v) for k, v in raw["objects_by_type"].items()},
-                    frozenset(_strings(raw["initial_atoms"])), actions, dict(costs) if costs is not None else None)
+                    frozenset(_strings(raw["initial_atoms"])), actions, dict(costs) if costs is not None else None,
+                    raw["reader"], _strings(raw["notes"]))
 
 
 # -- the cache ----------------------------------------------------------------------------------------
@@ -293,9 +302,9 @@ def cache_directory() -> Path | None:
 
 
 def cache_key(domain: bytes, problem: bytes) -> str:
-    """SHA-256 of both files, the entry format, this module's source (what
-    turns a parsed problem into data) and unified-planning's version (what
-    parses it)."""
+    """SHA-256 of both files, the entry format, the sources of this module,
+    :mod:`.pddl_fd` and :mod:`.pddl` (which reader, and what turns a parsed problem into data) and
+    unified-planning's version (what parses it)."""
     digest = hashlib.sha256()
     for part in (FORMAT_VERSION.encode(), _SOURCE, _reader_version().encode(), domain, problem):
         digest.update(len(part).to_bytes(8, "little"))
@@ -303,7 +312,7 @@ def cache_key(domain: bytes, problem: bytes) -> str:
     return digest.hexdigest()
 
 
-_SOURCE = Path(__file__).read_bytes()
+_SOURCE = b"".join(Path(__file__).with_name(name).read_bytes() for name in ("pddl_data.py", "pddl_fd.py", "pddl.py"))
 
 
 def _reader_version() -> str:
