@@ -4,28 +4,28 @@ finish, proved bounds where they do not.
 One job: schedule the 2 |goals| searches of Ramírez and Geffner's cost
 difference, c(G, O) and c(G, not O), into one total time (``recognize
 --deadline``), and say for each cost what is known of it, a
-:class:`CostBound`.  Three rounds, each over every query not yet exact, in
-the goals' order, each query given an equal share of the time left.
-First, for each goal, its cheapest plan with the observations aside, c(G)
+:class:`CostBound`.  Rounds, each over every query not yet exact, in the
+goals' order, each query given an equal share of the round's time.  First,
+for each goal, its cheapest plan with the observations aside, c(G)
 (the in-process search, then Fast Downward's A* with LM-cut): both costs
 are at least c(G), and the one whose condition that plan meets -- it embeds
 the observations, or it does not -- is exactly c(G), so one search settles
 half of the goal's question.  Then, over the costs not yet exact:
 
-1. the in-process search (:mod:`.search`) with a small node budget
-   (:data:`FIRST_ROUND_NODES`): most queries of small tasks end here, exact;
-   one cut short leaves the lower bound its frontier proves (breadth-first:
-   the next depth; Dijkstra and A*: the last value taken from the queue);
-2. Fast Downward's greedy best-first search with FF on the compiled task
-   (:mod:`.compiled_observations`), for a plan: its cost is an upper bound;
-3. Fast Downward's A* with LM-cut on the compiled task: a cheapest plan, or
-   cut short the last f-layer reached, a lower bound.
+1. Fast Downward's A* with LM-cut on the task with the observations
+   compiled in (:mod:`.compiled_observations`): a cheapest plan, or cut
+   short the last f-layer reached, a lower bound (LM-cut is admissible);
+2. Fast Downward's greedy best-first search with FF: a plan fast, whose cost
+   is an upper bound;
+3. A* with LM-cut again, with all the time left.
 
 A task with conditional effects (which LM-cut and the compilation do not
-take) has the in-process search only: c(G), round 1, and a last round of
-exact in-process searches with the time left.  The rounds may use
-:data:`FIRST_ROUND_SHARE`, :data:`UPPER_BOUND_SHARE` and all of the time
-left when each begins.  A bound is proved, never
+take) has the in-process search only (:mod:`.search`): c(G), each cost with
+a node budget (:data:`FIRST_ROUND_NODES`; cut short, its frontier proves a
+lower bound: breadth-first the next depth, Dijkstra and A* the last value
+taken from the queue), then exact searches with the time left.  Each round
+may use its share of the time left when it begins (:data:`PLAIN_SHARE`,
+:data:`OPTIMAL_SHARE`, ...).  A bound is proved, never
 guessed: the lower bound is admissible, the upper bound a plan's cost.
 A query no round reached before the deadline has no bound at all: the
 caller answers incomplete (exit 4).
@@ -54,6 +54,8 @@ FIRST_ROUND_SHARE = 0.3
 PLAIN_SHARE = 0.3
 """The part of the time left that Fast Downward's cheapest plans to each goal,
 observations aside, may use (each gives one of the goal's two costs exactly)."""
+OPTIMAL_SHARE = 0.5
+"""The part of the time left for a first optimal search of each cost still open."""
 UPPER_BOUND_SHARE = 0.3
 """The part of the time left that the second round (plans for upper bounds) may use."""
 MIN_SLICE = 0.3
@@ -183,20 +185,21 @@ def bounds(queries: Sequence[Query], state: Atoms, observations: Sequence[str], 
     for i, q in enumerate(queries):
         goals.setdefault(q.goal.name, []).append(i)
     fd_ok = [not q.task.conditional for q in queries]  # LM-cut and the compilation take no conditional effects
+    def open_queries(fast_downward: bool) -> Callable[[], list[list[int]]]:
+        return lambda: [[i] for i in range(len(queries)) if open_(i) and fd_ok[i] == fast_downward]
+
     rounds = (
         ("cheapest plans, in-process", FIRST_ROUND_SHARE / 2, False,
-         lambda: [ids for ids in goals.values() if any(map(open_, ids))], through_plain(IN_PROCESS)),
+         lambda: [ids for ids in goals.values() if any(map(open_, ids)) and not fd_ok[ids[0]]],
+         through_plain(IN_PROCESS)),
         ("cheapest plans, Fast Downward", PLAIN_SHARE, True,
          lambda: [ids for ids in goals.values() if any(map(open_, ids)) and fd_ok[ids[0]]], through_plain(FAST)),
-        ("in-process search", FIRST_ROUND_SHARE, False,
-         lambda: [[i] for i in range(len(queries)) if open_(i)], each(IN_PROCESS)),
-        ("plans for upper bounds", UPPER_BOUND_SHARE, True,
-         lambda: [[i] for i in range(len(queries)) if open_(i) and fd_ok[i]],
+        ("in-process search", FIRST_ROUND_SHARE, False, open_queries(False), each(IN_PROCESS)),
+        ("optimal searches", OPTIMAL_SHARE, True, open_queries(True), each(FAST)),
+        ("plans for upper bounds", UPPER_BOUND_SHARE, True, open_queries(True),
          each(FAST, strategy=compiled_observations.SATISFICING)),
-        ("optimal searches", 1.0, True,
-         lambda: [[i] for i in range(len(queries)) if open_(i) and fd_ok[i]], each(FAST)),
-        ("optimal searches, in-process", 1.0, False,
-         lambda: [[i] for i in range(len(queries)) if open_(i) and not fd_ok[i]], each(IN_PROCESS, budget=2 ** 62)),
+        ("optimal searches, the time left", 1.0, True, open_queries(True), each(FAST)),
+        ("optimal searches, in-process", 1.0, False, open_queries(False), each(IN_PROCESS, budget=2 ** 62)),
     )
     for name, share, external, items, run in rounds:
         _share_out(name, share, external, items(), run, deadline, cap, on_round)
@@ -220,8 +223,10 @@ def _share_out(name: str, share: float, external: bool, items: list, run: Callab
         if left <= 0:
             return
         seconds = left / (len(items) - position)
-        if external:
-            seconds = min(max(seconds, MIN_SLICE), left)
+        if external:  # a Fast Downward run may take its limit and the kill margin: both inside the deadline
+            seconds = min(max(seconds, MIN_SLICE), left - compiled_observations.KILL_MARGIN)
+            if seconds < MIN_SLICE / 2:
+                return
         run(item, seconds if cap is None else min(seconds, cap))
 
 

@@ -24,7 +24,8 @@ none): the caller checks ``task.conditional`` first.
 
 from __future__ import annotations
 
-import importlib.resources
+import functools
+import importlib.util
 import os
 import re
 import signal
@@ -105,19 +106,28 @@ the last f-layer it reached is a lower bound (LM-cut is admissible, so no
 plan is cheaper than an f value A* takes from its open list)."""
 SATISFICING = "lazy_greedy([ff()], preferred=[ff()]{limit})"
 """Greedy best-first search with the FF heuristic: a plan fast, an upper bound only."""
+KILL_MARGIN = 0.5
+"""Seconds past a run's own ``max_time`` after which it is killed (its search
+checks the limit; reading the task and writing the plan are outside it)."""
 _F_LAYER = re.compile(r"^\[t=[^\]]*\] f = (\d+)|^f = (\d+)", re.M)
 _INITIAL_H = re.compile(r"Initial heuristic value for lmcut: (\d+)")
 
 
+@functools.lru_cache(maxsize=1)
 def downward_binary() -> Path:
     """Fast Downward's search binary as up-fast-downward installs it (its driver
-    only passes a translated task to it on standard input)."""
-    root = importlib.resources.files("up_fast_downward").joinpath("downward")
-    for name in ("downward", "downward.exe"):
-        candidate = Path(str(root)) / "builds" / "release" / "bin" / name
-        if candidate.is_file():
-            return candidate
-    raise RuntimeError(f"Fast Downward's search binary is not under {root}/builds/release/bin")
+    only passes a translated task to it on standard input).  Found without
+    importing up-fast-downward, whose import loads unified-planning's engines
+    (3-4 s)."""
+    spec = importlib.util.find_spec("up_fast_downward")
+    roots = list(spec.submodule_search_locations or ()) if spec is not None else []
+    for root in roots:
+        for name in ("downward", "downward.exe"):
+            candidate = Path(root) / "downward" / "builds" / "release" / "bin" / name
+            if candidate.is_file():
+                return candidate
+    raise RuntimeError("Fast Downward's search binary is not installed (up-fast-downward's "
+                       "downward/builds/release/bin)")
 
 
 def solve(task: GroundTask, start: list[int], goal: tuple[list[int], list[int]],
@@ -138,7 +148,7 @@ def solve(task: GroundTask, start: list[int], goal: tuple[list[int], list[int]],
         process = subprocess.Popen(command, cwd=directory, stdin=given, stdout=subprocess.PIPE,
                                    stderr=subprocess.PIPE, text=True, start_new_session=True)
         try:
-            out, err = process.communicate(timeout=limit + 0.5)  # its own limit first, ours as the last word
+            out, err = process.communicate(timeout=limit + KILL_MARGIN)  # its own limit first, ours as the last word
         except subprocess.TimeoutExpired:
             kill_group(process)
             return PlanAnswer("budget", None, None, 0, time.perf_counter() - t0)
