@@ -340,20 +340,28 @@ def test_a_deadline_gives_a_bounded_answer_with_its_certainty(tmp_path, capsys):
         assert result["cost_bounds"]["(done)"]["without_observations"] == [None, None]
 
 
-def test_no_bound_at_all_is_incomplete(tmp_path, capsys, monkeypatch):
-    """A deadline that passes before the first search of some goal: exit 4, complete: false."""
+def test_a_deadline_passed_before_any_search_still_bounds_every_cost(tmp_path, capsys, monkeypatch):
+    """The relaxation bounds every cost before the first search (h^max, the
+    observations' cheapest costs): a deadline over at once is still an answer."""
+    instance = IPC / "blocks"
+    argv = ["recognize", "--domain", str(instance / "domain.pddl"), "--problem", str(instance / "problem.pddl"),
+            "--goals", str(instance / "goals.txt"), "--observations", str(instance / "observations.txt"),
+            "--method", "cost-difference", "--json"]
+    code, exact, err = _answer(argv, capsys)
+    assert code == 0 and exact["certainty"] == "exact", err
     real = anytime.bounds
 
     def late(queries, state, observations, deadline, on_round=None, cap=None):
         return real(queries, state, observations, anytime.Deadline(deadline.seconds, 0.0), on_round, cap)
 
     monkeypatch.setattr("proactive_logic.hirr.posterior.bounds", late)
-    instance = IPC / "blocks"
-    argv = ["recognize", "--domain", str(instance / "domain.pddl"), "--problem", str(instance / "problem.pddl"),
-            "--goals", str(instance / "goals.txt"), "--observations", str(instance / "observations.txt"),
-            "--method", "cost-difference", "--json"]
     code, result, err = _answer(argv, capsys)
-    assert code == 4 and result["complete"] is False and err.startswith("proactive: incomplete:")
+    assert code == 0 and result["complete"] is True, err
+    assert result["certainty"] in ("certain", "uncertain")
+    for goal, both in result["cost_bounds"].items():
+        for key, (low, high) in both.items():
+            cost = exact["costs"][goal][key]
+            assert high is None and (cost is None if low is None else (cost is None or low <= cost))
 
 
 # -- 5. the benchmark command on the public benchmark's layout ----------------------------------------

@@ -10,7 +10,9 @@ for each goal, its cheapest plan with the observations aside, c(G)
 (the in-process search, then Fast Downward's A* with LM-cut): both costs
 are at least c(G), and the one whose condition that plan meets -- it embeds
 the observations, or it does not -- is exactly c(G), so one search settles
-half of the goal's question.  Then, over the costs not yet exact:
+half of the goal's question.  (Before any search, every cost has the lower
+bound the delete relaxation proves at once, :func:`relaxation_bound`.)  Then,
+over the costs not yet exact:
 
 1. Fast Downward's A* with LM-cut on the task with the observations
    compiled in (:mod:`.compiled_observations`): a cheapest plan, or cut
@@ -27,8 +29,8 @@ taken from the queue), then exact searches with the time left.  Each round
 may use its share of the time left when it begins (:data:`PLAIN_SHARE`,
 :data:`OPTIMAL_SHARE`, ...).  A bound is proved, never
 guessed: the lower bound is admissible, the upper bound a plan's cost.
-A query no round reached before the deadline has no bound at all: the
-caller answers incomplete (exit 4).
+Every cost has a bound before the first search; only a deadline that ends
+before the task is grounded leaves none (the caller answers incomplete, exit 4).
 """
 
 from __future__ import annotations
@@ -43,6 +45,7 @@ from . import compiled_observations
 from .cost_difference import cost_with_observations, cost_without_observations
 from .atom_text import normalize_atom
 from .grounded import GroundTask, PlanAnswer
+from .landmarks import facts_of, hmax
 from .search import optimal_plan
 
 FIRST_ROUND_NODES = 5_000
@@ -181,6 +184,8 @@ def bounds(queries: Sequence[Query], state: Atoms, observations: Sequence[str], 
                 record(i, search(queries[i], seconds, engine, **options))
         return run
 
+    for i, q in enumerate(queries):  # at once, for every cost: what the relaxation proves
+        found[i] = relaxation_bound(q, state, observed)
     goals: dict[str, list[int]] = {}
     for i, q in enumerate(queries):
         goals.setdefault(q.goal.name, []).append(i)
@@ -228,6 +233,36 @@ def _share_out(name: str, share: float, external: bool, items: list, run: Callab
             if seconds < MIN_SLICE / 2:
                 return
         run(item, seconds if cap is None else min(seconds, cap))
+
+
+def relaxation_bound(q: Query, state: Atoms, observations: Sequence[str]) -> CostBound:
+    """A lower bound for every cost at once, from the delete relaxation: h^max of
+    the goal's atoms (a negative goal literal is left out: fewer conditions, a
+    lower bound still) and, for c(G, O), the cheapest way to do each observed
+    action; a goal atom the relaxation does not reach makes both costs
+    infinite, exactly, and so does an observation no action produces for c(G, O)."""
+    task = q.task
+    if not q.must and not observations:
+        return CostBound(None, None)  # every plan embeds the empty sequence
+    start = facts_of(task, task.state_indices(state))
+    goal = task.goal_indices([l.atom for l in q.goal.literals if l.positive],
+                             [l.atom for l in q.goal.literals if not l.positive], frozenset(state))
+    if goal is None:
+        return CostBound(None, None)
+    key = ("h^max", tuple(start))
+    costs = task.compiled.get(key)
+    if costs is None:
+        costs = task.compiled[key] = hmax(task, start)
+    reached = [costs[i] for i in goal[0]]
+    if any(c is None for c in reached):
+        return CostBound(None, None)
+    lower = max(reached, default=0)
+    if q.must:
+        cheapest = [min((task.actions[k].cost for k in ops), default=None) for ops in task.observed_ops(observations)]
+        if any(c is None for c in cheapest):
+            return CostBound(None, None)
+        lower = max(lower, sum(cheapest))
+    return CostBound(lower, None)
 
 
 def embeds(plan: Sequence[str], observations: Sequence[str]) -> bool:

@@ -126,6 +126,39 @@ def fact_landmarks(task: GroundTask, start: Iterable[int]) -> list[int | None]:
     return labels
 
 
+def hmax(task: GroundTask, start: Iterable[int]) -> list[int | None]:
+    """h^max (Bonet and Geffner 2001) of every fact from the facts ``start``
+    (:func:`facts_of`): the cost of the costliest chain of preconditions that
+    reaches it, a lower bound on the cost of any plan that makes it true
+    (``None``: unreachable even in the relaxation, so by no plan)."""
+    s = _supports(task)
+    missing = [len(p) for p in s.pre]
+    cost: dict[int, int] = {}
+    heap = [(0, i) for i in set(start)]
+    settled: set[int] = set()
+
+    def offer(j: int) -> None:
+        c = task.actions[s.ops[j]].cost + max((cost[q] for q in s.pre[j]), default=0)
+        for p in s.adds[j]:
+            if p not in settled:
+                heapq.heappush(heap, (c, p))
+
+    for j, m in enumerate(missing):
+        if m == 0:
+            offer(j)
+    while heap:
+        c, p = heapq.heappop(heap)
+        if p in settled:
+            continue
+        settled.add(p)
+        cost[p] = c
+        for j in s.by_pre[p]:
+            missing[j] -= 1
+            if missing[j] == 0:
+                offer(j)
+    return [cost.get(i) for i in range(2 * len(task.atoms))]
+
+
 def relaxed_plan(task: GroundTask, start: Iterable[int], goal: Sequence[int],
                  preferred: frozenset[int] = frozenset()) -> frozenset[int] | None:
     """The ops of an h_add relaxed plan from the facts ``start`` (:func:`facts_of`) to
