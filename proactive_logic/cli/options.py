@@ -30,7 +30,9 @@ EXAMPLES = {
     "run": ["proactive run", "proactive run hiking --mode eqm --json", "proactive run hiking --mode hirr"],
     "recognize": [
         "proactive recognize --domain breakfast/domain.pddl --problem breakfast/problem.pddl "
-        "--goals breakfast/goals.txt --observations breakfast/observations.txt --json"
+        "--goals breakfast/goals.txt --observations breakfast/observations.txt --json",
+        "proactive recognize --domain breakfast/domain.pddl --problem breakfast/problem.pddl "
+        "--goals breakfast/goals.txt --observations breakfast/observations.txt --method landmark-uniqueness",
     ],
     "reproduce": ["proactive reproduce"],
     "crosscheck": ["proactive crosscheck hiking", "proactive crosscheck hiking --engines reference,smt --json"],
