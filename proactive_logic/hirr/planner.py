@@ -5,15 +5,13 @@ Planners (``--planner``)
     Downward's translator, run in this process (:mod:`.fd_translate`), and
     every (state, goal) query is an exact search over bitset states
     (:mod:`.search`: breadth-first with unit costs, Dijkstra with action
-    costs, on the part of the task relevant to the goal).  A search that
-    expands more than ``node_budget`` states falls back to
-    ``fast-downward-opt`` for that query, with the time left (a
-    cost-difference search too: the observations compiled into a PDDL task
-    by :mod:`.compiled_observations`).
+    costs, on the part of the task relevant to the goal).  A search past
+    ``node_budget`` states goes to Fast Downward with the time left (the
+    task as grounded, :mod:`.compiled_observations`, for a cost difference
+    or files only the translator reads; else ``fast-downward-opt``).
     ``fast-downward-opt`` or any other unified-planning engine name: one
-    planner process per query (A* with LM-cut for Fast Downward), each in a
-    private temporary working directory (Fast Downward writes
-    ``output.sas`` there: two runs in one directory never share a file).
+    planner process per query, each in a private temporary directory (Fast
+    Downward writes ``output.sas`` there: two runs never share a file).
 "Shortest" is cheapest
     With ``:action-costs`` a plan's cost is the sum of its actions' costs
     (``(increase (total-cost) N)``) and the planner minimises it; without,
@@ -184,21 +182,17 @@ class Planner:
 
     def observed_task(self, state: Atoms, goal: Goal, observations: Sequence[str]) -> GroundTask:
         """The grounded task that serves c(G, O) and c(G, not O) from ``state``."""
-        task = self._grounded(self.pddl_state(state), _targets(goal, observations))
-        if task is None:
-            raise SolverUnsupported(f"planner {self.name} (goal {goal.name})",
-                                    f"observations compiled into the task need the in-process planner: {self._unsupported}")
-        return task
+        return self.task_for(state, (goal,), observations)
 
     def task_for(self, state: Atoms, goals: Sequence[Goal], observations: Sequence[str]) -> GroundTask:
-        """The grounded task that serves every goal and the observations from ``state``
-        (the landmark and relaxed-plan methods read it)."""
-        need = _targets(goals[0], observations) if goals else _targets(Goal("", ()), observations)
+        """The grounded task that serves these goals and observations from ``state``
+        (the cost differences, the landmark and relaxed-plan methods read it)."""
+        need = _targets(goals[0], observations)
         for goal in goals[1:]:
             need |= _targets(goal)
         task = self._grounded(self.pddl_state(state), need)
         if task is None:
-            raise SolverUnsupported(f"planner {self.name}", f"this method needs the in-process grounding: {self._unsupported}")
+            raise SolverUnsupported(f"planner {self.name}", f"this needs the in-process grounding: {self._unsupported}")
         return task
 
     # -- in-process ---------------------------------------------------------------------
@@ -260,9 +254,8 @@ class Planner:
 
     def _exact_answer(self, answer: PlanAnswer, goal: Goal, start: float) -> PlanResult:
         cost = self._exact(answer, goal, start)
-        if cost is None:
-            return PlanResult(goal.name, PlanStatus.UNSOLVABLE, None)
-        return PlanResult(goal.name, PlanStatus.SOLVED, answer.plan, cost)
+        return PlanResult(goal.name, PlanStatus.SOLVED, answer.plan, cost) if cost is not None else \
+            PlanResult(goal.name, PlanStatus.UNSOLVABLE, None)
 
     def _exact(self, answer: PlanAnswer, goal: Goal, start: float) -> int | None:
         if answer.status == "budget":
@@ -283,8 +276,7 @@ class Planner:
             if answer.status == "unsolvable":
                 return PlanResult(goal.name, PlanStatus.UNSOLVABLE, None)
             if self.pddl.data.reader != UNIFIED_PLANNING:  # unified-planning cannot read it: the task as grounded
-                answer = self._exact_answer(self._compiled_fast_downward(task, state, goal, (), True, start), goal, start)
-                return answer
+                return self._exact_answer(self._compiled_fast_downward(task, state, goal, (), True, start), goal, start)
             self.stats.fallbacks += 1
         left = self.timeout - (time.perf_counter() - start)
         if left <= 0:

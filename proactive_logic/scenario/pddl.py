@@ -14,16 +14,16 @@ from __future__ import annotations
 import hashlib
 import itertools
 import re
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Iterator
 
-from ..errors import InputError, UnsupportedInput, excerpt
+from ..errors import InputError, UnsupportedInput
 from ..io.files import is_dir, is_file, note_input
 from ..model.atoms import ground_text, split_atom
 from ..vocabulary import count
 from .pddl_features import check_features, check_requirements, pddl_text
-from .pddl_fd import ParserRefuses, read_with_fast_downward
+from .pddl_fd import instead_of
 from .pddl_data import UNIFIED_PLANNING, Expr, PddlData, action_costs, cached, expression_text as _text, from_problem, light_environment
 
 StateTest = Callable[[frozenset[str]], bool]
@@ -138,27 +138,15 @@ class PddlModel:
             try:
                 parsed = self._problem = self._parse(PDDLReader, domain, problem)
             except InputError as refused:
-                return self._fast_downward(domain, problem, refused)
+                return instead_of(domain, problem, refused)
         self._check_domain_name(domain_text, problem_text)
         check_features(parsed, self.domain_file, self.problem_file)
         for fluent in parsed.fluents:
             if not fluent.type.is_bool_type():
-                return self._fast_downward(domain, problem, UnsupportedInput(
+                return instead_of(domain, problem, UnsupportedInput(
                     self.domain_file, f"function {fluent.name}",
                     "numeric fluents are not supported (only Boolean predicates, and static functions in action costs)"))
         return from_problem(parsed, _type_name, action_costs(parsed, self.domain_file))
-
-    def _fast_downward(self, domain: Path, problem: Path, refused: InputError) -> PddlData:
-        """Fast Downward's reading of files unified-planning refused; ``refused`` when
-        its parser refuses them too (what it reads and the toolkit does not take is
-        refused in its own words)."""
-        try:
-            data = read_with_fast_downward(domain, problem)
-        except ParserRefuses:
-            raise refused from None
-        why = " ".join(p for p in (refused.place, refused.problem) if p)
-        return replace(data, notes=(f"read by Fast Downward's translator: unified-planning's reader refuses the "
-                                    f"files ({excerpt(why, 120)})", *data.notes))
 
     @property
     def problem(self):

@@ -28,9 +28,10 @@ from __future__ import annotations
 import contextlib
 import io
 import threading
+from dataclasses import replace
 from pathlib import Path
 
-from ..errors import InputError, UnsupportedInput
+from ..errors import InputError, UnsupportedInput, excerpt
 from .pddl_data import ActionData, EffectData, Expr, Parameter, PddlData
 
 READER = "fast-downward-translator"
@@ -61,6 +62,20 @@ def read_with_fast_downward(domain: Path, problem: Path) -> PddlData:
         finally:
             options.options = saved
     return _data(task, str(domain))
+
+
+def instead_of(domain: Path, problem: Path, refused: InputError) -> PddlData:
+    """Fast Downward's reading of files unified-planning refused (``refused``, its
+    error), with a note saying so; ``refused`` is raised when the translator's parser
+    refuses them too (what it reads and the toolkit does not take is refused in its
+    own words)."""
+    try:
+        data = read_with_fast_downward(domain, problem)
+    except ParserRefuses:
+        raise refused from None
+    why = " ".join(p for p in (refused.place, refused.problem) if p)
+    return replace(data, notes=(f"read by Fast Downward's translator: unified-planning's reader refuses the "
+                                f"files ({excerpt(why, 120)})", *data.notes))
 
 
 def _declared(task, domain_file: str) -> None:
