@@ -38,7 +38,8 @@ from typing import Any, Callable
 from ..errors import UnsupportedInput
 
 Expr = tuple
-FORMAT_VERSION = "proactive-logic/pddl-data@2"
+FORMAT_VERSION = "proactive-logic/pddl-data@1"
+"""The entry format (its key holds this module's source too; ``reader`` and ``notes`` may be absent)."""
 UNIFIED_PLANNING = "unified-planning"
 """The reader's name in :attr:`PddlData.reader` (the other: :data:`~.pddl_fd.READER`)."""
 
@@ -280,12 +281,13 @@ def from_json(raw: dict) -> PddlData:
     objects = raw["objects"]
     if not all(isinstance(v, str) for v in objects.values()):
         raise ValueError("not typed objects")
-    if not isinstance(raw["reader"], str):
+    reader, notes = raw.get("reader", UNIFIED_PLANNING), raw.get("notes", [])
+    if not isinstance(reader, str):
         raise ValueError("not a reader")
     return PddlData({k: _strings(v) for k, v in raw["predicates"].items()}, dict(objects),
                     {k: _strings(v) for k, v in raw["objects_by_type"].items()},
                     frozenset(_strings(raw["initial_atoms"])), actions, dict(costs) if costs is not None else None,
-                    raw["reader"], _strings(raw["notes"]))
+                    reader, _strings(notes))
 
 
 # -- the cache ----------------------------------------------------------------------------------------
