@@ -244,15 +244,14 @@ def relaxation_bound(q: Query, state: Atoms, observations: Sequence[str]) -> Cos
     task = q.task
     if not q.must and not observations:
         return CostBound(None, None)  # every plan embeds the empty sequence
-    start = facts_of(task, task.state_indices(state))
     goal = task.goal_indices([l.atom for l in q.goal.literals if l.positive],
                              [l.atom for l in q.goal.literals if not l.positive], frozenset(state))
     if goal is None:
         return CostBound(None, None)
-    key = ("h^max", tuple(start))
+    key = ("h^max", frozenset(state))  # one relaxation per task and state, for every goal
     costs = task.compiled.get(key)
     if costs is None:
-        costs = task.compiled[key] = hmax(task, start)
+        costs = task.compiled[key] = hmax(task, facts_of(task, task.state_indices(state)))
     reached = [costs[i] for i in goal[0]]
     if any(c is None for c in reached):
         return CostBound(None, None)
