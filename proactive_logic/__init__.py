@@ -1,8 +1,13 @@
 """proactive-logic: proactive robots (HIRR, EqM and their integration), exact and solver-checked.
 
-The most used names::
+The main jobs, one call each (``docs/api.md``)::
 
-    from proactive_logic import load, ReferenceEngine, ExplicitSystem, Opportunity
+    import proactive_logic as pl
+    pl.decide("hiking", "s1.0", "integrated").chosen
+    pl.check("hiking", "G (dishes_dirty -> F !dishes_dirty)", "eqm").holds
+
+and the most used names: ``load``, ``ReferenceEngine``, ``ExplicitSystem``,
+``Opportunity``, ``Pipeline``, ``Mode``.
 
 They are imported when first used (PEP 562), so that importing the package,
 as the ``proactive`` command does before it installs its signal handlers,
@@ -29,6 +34,15 @@ _WHERE = {
     "Scenario": ".scenario.spec",
     "ScenarioSystem": ".scenario.system",
     "explicit_slice": ".model.slice",
+    # the main jobs, one call each (proactive_logic.api, docs/api.md)
+    "decide": ".api", "evaluate": ".api", "explain": ".api", "sensitivity": ".api", "check": ".api",
+    "crosscheck": ".api", "recognize": ".api", "prove": ".api", "sweep": ".api", "pipeline_of": ".api",
+    "synthesize": ".api", "draw": ".api", "decision_table": ".api", "verdict_text": ".api",
+    "interval_text": ".api",
+    "Recognition": ".api", "Loaded": ".scenario.loading",
+    "Pipeline": ".pipeline.decision", "Decision": ".pipeline.decision",
+    "Mode": ".vocabulary", "PolicyName": ".vocabulary", "EngineName": ".vocabulary", "Checker": ".vocabulary",
+    "RecognitionMethod": ".vocabulary", "Verdict": ".loop.check", "Explanation": ".pipeline.explain",
 }
 
 __all__ = list(_WHERE)

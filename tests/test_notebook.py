@@ -5,6 +5,7 @@ The notebook is executed once in the whole run (the first test); the second test
 reads the stored file only."""
 
 import ast
+import json
 import base64
 import importlib.util
 import struct
@@ -67,8 +68,17 @@ def test_the_stored_notebook_has_its_outputs_and_the_state_graph():
     assert not silent, f"code cells stored without their outputs: {silent}; run `{_regenerate().COMMAND}`"
     assert not [o for c in code for o in c.outputs if o.output_type == "error"]
     assert not [c for c in code if "execution" in c.metadata], "timing metadata stored"
-    (graph,) = [c for c in code if "build_scene(" in c.source and "render(" in c.source]
+    (graph,) = [c for c in code if "pl.draw(hiking, run=" in c.source]
     pictures = [o for o in graph.outputs if o.output_type == "display_data" and "image/png" in o.data]
     assert len(pictures) == 1, "the state graph (section 6) is not stored as a picture a repository preview shows"
     width, height = _png_size(pictures[0].data["image/png"])
     assert width >= 800 and height >= 300, (width, height)
+
+
+def test_the_notebook_uses_only_the_top_level():
+    """docs/api.md's façade is enough: the notebook imports nothing below ``proactive_logic``
+    and runs no command in a subprocess."""
+    cells = json.loads(NOTEBOOK.read_text())["cells"]
+    code = "\n".join("".join(c["source"]) for c in cells if c["cell_type"] == "code")
+    assert "import proactive_logic as pl" in code
+    assert "proactive_logic." not in code and "subprocess" not in code
