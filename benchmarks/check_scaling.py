@@ -1,7 +1,7 @@
 """Time to a verdict of ``proactive check`` as the horizon and the branching grow:
 the ASP checker (clingo, incremental) beside the explicit checker, in one run.
 
-    python benchmarks/check_scaling.py                       # the README's table
+    python benchmarks/check_scaling.py                       # docs/performance.md's table
     python benchmarks/check_scaling.py --branching 2 3 --horizons 4 8 --width 30
 
 Systems are the layered systems of ``eqm_scaling.py`` (``--width`` states per

@@ -5,7 +5,7 @@
 2. the ASP (clingo) and SMT (z3) engines beside the reference engine, as
    ratios, on the same kind of systems (--solver-states, --solver-horizons).
 
-    python benchmarks/eqm_scaling.py                 # the README's tables
+    python benchmarks/eqm_scaling.py                 # docs/performance.md's tables
     python benchmarks/eqm_scaling.py --states 1000 --horizons 1 2 3 --actions 5 --solver-states
 
 A layered system has ``layers`` layers of equal width; every state has

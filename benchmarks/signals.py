@@ -9,7 +9,7 @@ the delay in the table), sent SIGINT (to its process group, as a terminal's
 Ctrl-C is), and the seconds from the signal to its exit are recorded.  Also the
 time a sweep takes to give up on a ``--scheduler`` that accepts connections and
 never answers (from the command's start to its exit 3).  Each figure is the
-median of ``--runs`` runs and the largest; the README quotes them.
+median of ``--runs`` runs and the largest; docs/performance.md quotes them.
 
 Commands: ``prove`` inside z3 and cvc5, ``recognize`` with a Fast Downward
 process per goal, ``check --policy integrated`` (planning and EqM in the

@@ -56,7 +56,7 @@ SIGNAL_LIMIT = 30.0
 correctness, not speed: every test gives the command far more work than this (minutes on an
 idle machine, more under load), so a signal that is acted on ends it well within the limit
 and one that is not ends it only with the work.  How fast a signal is acted on, idle and
-under load, is measured by benchmarks/signals.py (the README has the figures)."""
+under load, is measured by benchmarks/signals.py (docs/performance.md has the figures)."""
 
 
 def handlers_installed(pid: int, timeout: float = 300.0) -> None:

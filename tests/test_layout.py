@@ -96,10 +96,24 @@ def test_the_exit_codes_are_documented_alike():
 
 
 def test_the_vocabulary_is_named_in_the_docs():
-    readme = (ROOT / "README.md").read_text()
+    readme = (ROOT / "README.md").read_text() + (ROOT / "docs" / "cli.md").read_text()
     for enum in (vocabulary.EngineName, vocabulary.Mode, vocabulary.PolicyName, vocabulary.Checker):
         for member in enum:
             assert f"`{member}`" in readme or f"|{member}" in readme or f"{member}|" in readme or member in readme, member
+
+
+def test_the_readme_is_short_and_the_command_reference_complete():
+    """The README is read in five minutes (at most 200 lines); docs/cli.md documents
+    every command ``proactive --help`` lists, each with an example that runs."""
+    readme = (ROOT / "README.md").read_text()
+    assert len(readme.splitlines()) <= 200
+    reference = (ROOT / "docs" / "cli.md").read_text()
+    parser = build_parser()
+    (commands,) = [a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction"]
+    for name in commands.choices:
+        assert re.search(rf"`proactive {re.escape(name)}\b", reference), f"docs/cli.md does not document {name}"
+    for doc in ("cli.md", "api.md", "architecture.md", "performance.md"):
+        assert f"docs/{doc}" in readme, doc
 
 
 def test_prove_works_from_a_plain_checkout(tmp_path):

@@ -188,7 +188,8 @@ def test_builtin_examples_by_name_and_a_path_wins(tmp_path, monkeypatch, capsys)
 
 
 def test_the_readme_examples_run_outside_the_clone(tmp_path):
-    readme = (ROOT / "README.md").read_text()
+    """Every command in the README and in the command reference, docs/cli.md."""
+    readme = (ROOT / "README.md").read_text() + (ROOT / "docs" / "cli.md").read_text()
     commands = [line[2:] for block in re.findall(r"```(?:text|sh)\n(.*?)```", readme, re.S)
                 for line in map(str.strip, block.splitlines()) if line.startswith("$ proactive ")]
     # inline examples: a command with arguments and no placeholder (FILE, [--run LABEL], ...)

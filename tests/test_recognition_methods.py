@@ -399,6 +399,24 @@ def test_the_benchmark_command_reads_the_public_layout(tmp_path):
     assert "| logistics | 50 | 1 | 1 |" in done.stdout and "| all | 50 |" in done.stdout
 
 
+def test_the_ceiling_counts_a_problem_once_for_all_its_instances(tmp_path):
+    """benchmarks/recognition_ceiling.py: two instances sharing domain, problem and goals
+    (levels 50 and 100) are one problem; its every c(G) is found, so both are within."""
+    instance = IPC / "logistics"
+    goals = _entries(instance / "goals.txt")
+    hyps = [", ".join(__import__("re").findall(r"\([^()]*\)", g[4:-1] if g.startswith("(and") else g)) for g in goals]
+    observations = _entries(instance / "observations.txt")
+    for name in ("50/logistics_p01_hyp-0_50_1.tar.bz2", "100/logistics_p01_hyp-0_full.tar.bz2"):
+        _archive(tmp_path / "data" / "logistics" / name, instance, hyps, hyps[0], observations)
+    done = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "recognition_ceiling.py"), str(tmp_path / "data"),
+                           "--deadline", "120", "--json", str(tmp_path / "ceiling.json")],
+                          capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    (problem,) = json.loads((tmp_path / "ceiling.json").read_text())
+    assert problem["instances"] == 2 and problem["within"] is True, problem
+    assert "| logistics | 1 | 2 | 2 | 100% |" in done.stdout
+
+
 # -- 6. the pipeline's [hirr] method ----------------------------------------------------------------
 
 @pytest.mark.parametrize("method", ["landmark", "landmark-uniqueness", "relaxed-plan"])

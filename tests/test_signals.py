@@ -213,7 +213,7 @@ def test_the_command_imports_nothing_heavy_before_its_signal_handlers():
 @pytest.mark.parametrize("after", [0.0, 0.05, 0.15, 0.3, 0.6])
 def test_ctrl_c_during_the_start_is_one_line(tmp_path, after):
     # from main()'s first moment: the imports of the command's modules (about 0.6 s idle), then the proof.
-    # Before it the interpreter is still starting, and a Ctrl-C is Python's own (README, signals).
+    # Before it the interpreter is still starting, and a Ctrl-C is Python's own (docs/cli.md, signals).
     got, err, seconds, left = _signalled(tmp_path, LONG_PROOF, signal.SIGINT, after)
     assert (got, err.strip(), seconds < PROMPT, left) == (130, "proactive: interrupted", True, [])
 

@@ -218,7 +218,7 @@ def json_option(p: argparse.ArgumentParser) -> None:
 def conventions_option(p: argparse.ArgumentParser) -> None:
     p.add_argument("--conventions", choices=sorted(CONVENTIONS), default="default",
                    help="default (sup/inf of {} = 0, dead ends have no future), inf-empty-one (inf {} = 1) "
-                        "or stutter (a dead end loops on itself); see README")
+                        "or stutter (a dead end loops on itself); see docs/architecture.md")
 
 
 def solver_timeout_option(p: argparse.ArgumentParser) -> None:

@@ -202,7 +202,7 @@ def recognize_files(domain: str, problem: str, goals_file: str, observations: st
                     beta: Fraction = Fraction(1), priors_file: str | None = None,
                     deadline: float = DEFAULT_DEADLINE, threshold: Fraction = Fraction(0),
                     started: float | None = None) -> dict:
-    """``proactive recognize``: the JSON document (see the README).  ``deadline``
+    """``proactive recognize``: the JSON document (see docs/cli.md).  ``deadline``
     counts from ``started`` (a ``time.monotonic()`` instant; default: now)."""
     due = Deadline.after(deadline, started)
     pddl = PddlModel.load(Path(domain), Path(problem))
