@@ -19,7 +19,7 @@ import weakref
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import Mapping, Sequence, cast
 
 from .engines.protocol import make_engine
 from .errors import InputError
@@ -38,7 +38,9 @@ from .pipeline.sensitivity import Interval
 from .scenario.loading import Loaded, load
 from .verify.crosscheck import Report
 from .verify.crosscheck import crosscheck as crosscheck_engines
-from .vocabulary import EngineName, Mode, RecognitionMethod
+from .model.system import Atoms
+from .scenario.system import ScenarioSystem
+from .vocabulary import EngineName, Mode, PolicyName, RecognitionMethod
 
 System = Loaded | str | Path
 """What the jobs take as a system: a :class:`Loaded`, or what :func:`load` opens."""
@@ -60,6 +62,7 @@ def pipeline_of(system: System, engine: str = EngineName.REFERENCE, planner: str
     if got.scenario is None:
         raise InputError(got.source, "pipeline", "HIRR and the integration need a scenario directory (goals, PDDL); "
                                                  "an explicit system has evaluate() and the eqm mode")
+    assert isinstance(got.system, ScenarioSystem)  # a scenario's system
     key = (str(engine), planner, planner_timeout, conventions)
     if id(got) not in _PIPELINES:
         _PIPELINES[id(got)] = {}
@@ -95,9 +98,9 @@ def decide(system: System, state: str, mode: str = Mode.INTEGRATED, lookahead: i
             raise InputError(got.source, "mode", f"mode {mode} needs a scenario directory (goals, PDDL); an explicit "
                                                  "system has eqm only")
         evaluation = evaluate(got, state, K, engine)
-        return Decision(Mode.EQM, got.state(state), evaluation.eq, evaluation.opportunities, evaluation.chosen,
+        return Decision(Mode.EQM, cast(Atoms, got.state(state)), evaluation.eq, evaluation.opportunities, evaluation.chosen,
                         None, None, evaluation, K)
-    states = tuple(got.state(name) for name in (*history, state))
+    states = tuple(cast(Atoms, got.state(name)) for name in (*history, state))  # a scenario's states: atom sets
     return pipeline_of(got, engine).decide(states[-1], mode, K, states)
 
 
@@ -135,7 +138,7 @@ def check(system: System, property: str, policy: str, start: str | None = None, 
     if name is None:
         raise InputError(got.source, "start", "give the start state (this system has no initial state)")
     shared = pipeline_of(got) if got.scenario is not None else None
-    loop = loop_of(got, Policy(policy, _lookahead(got, lookahead)), None if shared is None else shared.engine,
+    loop = loop_of(got, Policy(PolicyName(policy), _lookahead(got, lookahead)), None if shared is None else shared.engine,
                    shared, mentions_intention(formula))
     check_vocabulary(formula, loop, (None, "property"), property)
     return check_loop(loop, got.state(name), formula, length, checker, timeout)
@@ -228,7 +231,7 @@ def synthesize(scenario: System, property: str, policy: str, vary: Sequence[str]
     if name is None:
         raise InputError(got.source, "start", "give the start state (this scenario has no initial state)")
     shared = pipeline_of(got)
-    probe = loop_of(got, Policy(policy, _lookahead(got, lookahead)), None, shared, mentions_intention(formula))
+    probe = loop_of(got, Policy(PolicyName(policy), _lookahead(got, lookahead)), None, shared, mentions_intention(formula))
     check_vocabulary(formula, probe, (None, "property"), property)
     return Synthesizer(got, formula, policy, parameters, bounds, _lookahead(got, lookahead), None, got.state(name),
                        checker, DEFAULT, shared.planners).run()

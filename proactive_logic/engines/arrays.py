@@ -66,7 +66,7 @@ class ArrayEngine(VectorEngine):
         values = getattr(states, "_des_values", None)
         if values is not None:
             scaled = np.array([v.numerator * (d // v.denominator) for v in values], dtype=np.int64)
-            self._des_int = scaled[states._des_index] if len(values) else np.zeros(n, dtype=np.int64)
+            self._des_int = scaled[getattr(states, "_des_index")] if len(values) else np.zeros(n, dtype=np.int64)
         else:
             self._des_int = np.array([self._des(x) for x in names], dtype=np.int64)
         self._free = relation_arrays(system.free_run, self._index, n)

@@ -154,11 +154,11 @@ def factored_facts(system: ScenarioSystem, state) -> str:
             lines.extend(f"odel({_s(action)},{o},{_s(a)})." for a in delete)
     des = sc.desirability
     lines.append(f"dcombine({des.combine}). ddefault({scaled(des.default)}).")
-    for i, rule in enumerate(des.rules, 1):
-        lines.append(f"drule({i}). dval({i},{scaled(rule.value)}).")
-        for b, binding in enumerate(_bindings(rule.condition, sc.pddl)):
+    for i, des_rule in enumerate(des.rules, 1):
+        lines.append(f"drule({i}). dval({i},{scaled(des_rule.value)}).")
+        for b, binding in enumerate(_bindings(des_rule.condition, sc.pddl)):
             lines.append(f"dinst({i},{b}).")
-            for lit in rule.condition.literals:
+            for lit in des_rule.condition.literals:
                 lines.append(f"{'dpos' if lit.positive else 'dneg'}({i},{b},{_s(lit.pattern.ground(binding))}).")
     for name, value in des.table.items():
         lines.append(f"tstate({_s(name)}). tval({_s(name)},{scaled(value)}).")
@@ -172,15 +172,16 @@ class AspEngine:
     def __init__(self, system: DynamicSystem, conventions: Conventions = DEFAULT,
                  encoding_name: str = AspEncoding.EXPLICIT, timeout: float | None = None) -> None:
         encoding_name = AspEncoding(encoding_name)
-        if encoding_name is AspEncoding.FACTORED and not isinstance(system, ScenarioSystem):
-            raise SolverUnsupported("asp (factored)", "the factored encoding needs a scenario, not an explicit system")
-        if encoding_name is AspEncoding.FACTORED and system.scenario.desirability.fuse is not None:
-            raise SolverUnsupported("asp (factored)", "the factored encoding does not encode a Des fused from several humans'")
+        if encoding_name is AspEncoding.FACTORED:
+            if not isinstance(system, ScenarioSystem):
+                raise SolverUnsupported("asp (factored)", "the factored encoding needs a scenario, not an explicit system")
+            if system.scenario.desirability.fuse is not None:
+                raise SolverUnsupported("asp (factored)", "the factored encoding does not encode a Des fused from several humans'")
         self.system = system
         self.conventions = conventions
         self.encoding = encoding_name
         self.timeout = timeout
-        self.name = engine_name(EngineName.ASP, encoding_name)
+        self.name: str = engine_name(EngineName.ASP, encoding_name)
         self.denominator = system.des_denominator()
         self._cache: dict = {}
 

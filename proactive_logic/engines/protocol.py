@@ -34,10 +34,11 @@ class Engine(Protocol):
 
 def supports(name: EngineName, system: DynamicSystem) -> str | None:
     """``None`` when engine ``name`` can evaluate ``system``, else why not."""
-    if name is EngineName.ASP_FACTORED and not isinstance(system, ScenarioSystem):
-        return "asp-factored needs a scenario directory, not an explicit system"
-    if name is EngineName.ASP_FACTORED and system.scenario.desirability.fuse is not None:
-        return "asp-factored does not encode a Des fused from several humans' (use asp, the explicit encoding)"
+    if name is EngineName.ASP_FACTORED:
+        if not isinstance(system, ScenarioSystem):
+            return "asp-factored needs a scenario directory, not an explicit system"
+        if system.scenario.desirability.fuse is not None:
+            return "asp-factored does not encode a Des fused from several humans' (use asp, the explicit encoding)"
     return None
 
 

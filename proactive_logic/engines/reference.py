@@ -124,7 +124,7 @@ class ReferenceEngine:
         return found
 
     def _bnf_int(self, action: ActionName, state: StateKey, k: int) -> int:
-        cache = self._bnf_now(action) if k == 0 else self._bnf
+        cache: dict = self._bnf_now(action) if k == 0 else self._bnf
         key = state if k == 0 else (action, state, k)
         found = cache.get(key)
         if found is None:

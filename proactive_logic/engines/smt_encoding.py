@@ -15,20 +15,23 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Protocol, Sequence
+from typing import Mapping, Protocol, Sequence
 
 from ..model.conventions import DEFAULT, INAPPLICABLE_BENEFIT, Conventions, DeadEnd
 from ..model.system import ExplicitSystem
 
-def real(value: Fraction) -> str:
+def real(value: Fraction | int) -> str:
     value = Fraction(value)
     text = f"{abs(value.numerator)}.0" if value.denominator == 1 else f"(/ {abs(value.numerator)}.0 {value.denominator}.0)"
     return f"(- {text})" if value < 0 else text
 
 
 class SmtSystem(Protocol):
-    domain: Sequence[int]
-    actions: Sequence[str]
+    @property
+    def domain(self) -> Sequence[int]: ...
+
+    @property
+    def actions(self) -> Sequence[str]: ...
 
     def des(self, x: int) -> str: ...
 
@@ -149,7 +152,7 @@ class SmtLibEncoder:
             self.lines.append(f"(declare-const {name} Real)\n(assert (= {name} {term}))")
         return name
 
-    def aggregate(self, members: dict[int, object], value, empty: str, maximum: bool, hint: str) -> str:
+    def aggregate(self, members: Mapping[int, object], value, empty: str, maximum: bool, hint: str) -> str:
         """max (or min) of ``value(x)`` over the x with ``members[x]`` true; ``empty`` when there is none.
 
         A chain of constants ``c_1 = v_1``, ``c_i = ite(v_i beats c_(i-1), v_i, c_(i-1))``; a member
@@ -262,8 +265,10 @@ class SmtLibEncoder:
             if what == "undes":
                 value = self.undes
             elif what == "bnf":
+                assert a is not None
                 value = lambda x: self.bnf(a, x, 0)  # noqa: E731
             else:
+                assert a is not None
                 value = lambda x: self.m(a, x)  # noqa: E731
             found = self._over[key] = self.aggregate(
                 self.future(s, k), value, self.sup_empty if top else self.inf_empty, top, f"{what}{'max' if top else 'min'}"

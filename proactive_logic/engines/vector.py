@@ -35,7 +35,7 @@ choice at once, the ranked rest when asked.
 from __future__ import annotations
 
 from fractions import Fraction
-from typing import Iterator
+from typing import Callable, Iterator, Sequence
 
 import numpy as np
 
@@ -99,7 +99,7 @@ class VectorEngine:
         if found is None:
             succ = self.system.successors(state)
             if not succ and self._stutter:
-                succ = (state,)
+                succ = frozenset((state,))
             view = self._view
             found = self._succ[state] = tuple(succ) if view is None else tuple({view(y) for y in succ})
         return found
@@ -240,7 +240,7 @@ class VectorEngine:
             found = self._evaluations[key] = evaluation_from_ranked(state, lookahead, best, rank, self._make(state))
         return found
 
-    def _ranking(self, view: StateKey, lookahead: int) -> tuple[tuple | None, object]:
+    def _ranking(self, view: StateKey, lookahead: int) -> tuple[tuple | None, Callable[[], Sequence]]:
         """The best inferred record at ``view`` and a function ranking them all,
         once per view and K (the records do not name the state)."""
         key = (view, lookahead)

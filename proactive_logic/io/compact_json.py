@@ -124,7 +124,7 @@ def _parse(buf: bytes, file: str) -> ExplicitSystem | None:
     # free_run and each action map: in bulk (two processes for large files), then alone where that fails
     sections = [("free_run", members.get("free_run"), False)] + [(f"actions.{a}", raw, True) for a, raw in maps.items()]
     bulk = _in_parallel([(raw, results) for _, raw, results in sections], states)
-    relations = [found if found is not None else _relation(raw, states, file, place, results)
+    relations = [found if found is not None else _relation(raw, states, file, place, results)  # type: ignore[arg-type]
                  for (place, raw, results), found in zip(sections, bulk)]
     free_run, actions = relations[0], dict(zip(maps, relations[1:]))
     lookahead = slow._lookahead(small, file)
@@ -321,4 +321,6 @@ _SPACE = re.compile(rb"[ \t\r\n]*")
 
 
 def _skip(buf: bytes, i: int) -> int:
-    return _SPACE.match(buf, i).end()
+    found = _SPACE.match(buf, i)
+    assert found is not None  # the pattern matches the empty string
+    return found.end()

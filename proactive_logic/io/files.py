@@ -202,8 +202,8 @@ def write_atomically(path: Path | str, text: str | bytes) -> None:
         os.umask(mask)
         os.chmod(tmp, 0o666 & ~mask)  # as open() would create it, not mkstemp's 0600
         binary = isinstance(text, bytes)
-        with os.fdopen(fd, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8"})) as handle:
-            handle.write(text)
+        with (os.fdopen(fd, "wb") if binary else os.fdopen(fd, "w", encoding="utf-8")) as handle:
+            handle.write(text)  # type: ignore[arg-type]  # bytes to the binary handle, str to the text one
         os.replace(tmp, path)
         if _COMMAND[0]:
             written = os.stat(path)

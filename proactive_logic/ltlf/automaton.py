@@ -140,7 +140,7 @@ class Automaton:
     def _expand(self, state: State) -> Iterator[Case]:
         nodes, bit = self.nodes, self._until_bit
         # a branch: (to do, done, true, false, strong, weak, deferred untils)
-        stack = [(sorted(state), frozenset(), 0, 0, frozenset(), frozenset(), 0)]
+        stack: list[tuple] = [(sorted(state), frozenset(), 0, 0, frozenset(), frozenset(), 0)]
         while stack:
             todo, done, true, false, strong, weak, deferred = stack.pop()
             while todo:

@@ -116,7 +116,7 @@ class Evaluator:
             v = [(not x) or y for x, y in zip(vec(g.left), vec(g.right))]
         elif isinstance(g, Next):
             a = vec(g.arg)
-            v = [succ[i] is not None and a[succ[i]] for i in range(n)]
+            v = [(j := succ[i]) is not None and a[j] for i in range(n)]
         elif isinstance(g, (Eventually, Always, Until)):
             v = self._temporal(g)
         else:
@@ -141,10 +141,11 @@ class Evaluator:
         if isinstance(g, Until):
             left, right = self.vector(g.left), self.vector(g.right)
         else:
+            assert isinstance(g, (Eventually, Always))
             arg = self.vector(g.arg)
         for _ in range(1 if self.loop_start is None else 2):
             for m in range(n - 1, -1, -1):
-                later = None if succ[m] is None else v[succ[m]]
+                later = None if (s := succ[m]) is None else v[s]
                 if isinstance(g, Eventually):
                     v[m] = arg[m] or later is True
                 elif greatest:
@@ -302,10 +303,10 @@ def explain(f: Formula, trace: Sequence[Observation], i: int = 0, loop_start: in
                 why(g.left, j)
                 why(g.right, j)
         elif isinstance(g, Next):
-            if succ[j] is None:
+            if (after := succ[j]) is None:
                 out.append(Reason(j, g, False, "no next step"))
             else:
-                why(g.arg, succ[j])
+                why(g.arg, after)
         elif isinstance(g, (Eventually, Always)):
             wanted = isinstance(g, Always)  # the value that every position must have
             hit = next((m for m in ahead(j) if sat(g.arg, m) != wanted), None)
@@ -321,6 +322,7 @@ def explain(f: Formula, trace: Sequence[Observation], i: int = 0, loop_start: in
             if v:
                 for m in order[:first_right]:
                     why(g.left, m)
+                assert first_right is not None  # the until holds: its right side comes
                 why(g.right, order[first_right])
             elif first_left_false is not None and (first_right is None or first_left_false < first_right):
                 for m in order[:first_left_false + 1]:

@@ -364,10 +364,10 @@ def _syntax_problem(text: str, error: UnexpectedInput) -> str:
         line, column = len(lines), len(lines[-1]) + 1
         found = "end of formula"
     elif isinstance(error, UnexpectedCharacters):
-        found = repr(text[error.pos_in_stream])
+        found = repr(text[error.pos_in_stream or 0])
     else:
         found = repr(str(error.token))  # type: ignore[attr-defined]
     expected = sorted({_EXPECTED.get(t, t) for t in getattr(error, "expected", None) or getattr(error, "allowed", ())
                        if not t.startswith("__")})
     wanted = f"; expected {', '.join(expected)}" if expected else ""
-    return f"{position(text, line, column)}: unexpected {found}{wanted}"
+    return f"{position(text, line or 1, column or 1)}: unexpected {found}{wanted}"

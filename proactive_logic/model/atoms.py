@@ -220,7 +220,8 @@ class Effect:
             items = [items]
         if not isinstance(items, list):
             raise ModelError(place, "expected a list of literals (an effect)")
-        add, delete = [], []
+        add: list = []
+        delete: list = []
         for i, item in enumerate(items):
             lit = parse_literal(item, f"{place}[{i}]")
             free = lit.pattern.variables - bound

@@ -83,7 +83,7 @@ class CompactRelation(Mapping):
         return frozenset(names[j] for j in self._targets[self._offsets[i]:self._offsets[i + 1]].tolist())
 
     def __contains__(self, name: object) -> bool:
-        i = self._index.get(name)  # type: ignore[arg-type]
+        i = self._index.get(name) if isinstance(name, str) else None
         return i is not None and bool(self._listed[i])
 
     def __iter__(self) -> Iterator[StateName]:

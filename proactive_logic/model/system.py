@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Hashable, Mapping, Protocol, TypeAlias, runtime_checkable
+from typing import Hashable, Mapping, Protocol, TypeAlias, TypeVar, runtime_checkable
 
 from ..errors import ModelError
 from ..exact import ONE, ZERO, format_degree
@@ -25,28 +25,32 @@ ActionName: TypeAlias = str
 """A ground action scheme: ``clean`` or ``gather(water_bottle)``."""
 StateName: TypeAlias = str
 StateKey: TypeAlias = Hashable
+S = TypeVar("S", bound=Hashable)
+"""A system's state type: a scenario's states are atom sets (``frozenset[str]``), an
+explicit system's their names (``str``)."""
 
 
 @runtime_checkable
-class DynamicSystem(Protocol):
-    """What every engine needs of a system."""
+class DynamicSystem(Protocol[S]):
+    """What every engine needs of a system, generic in its state type ``S``
+    (``DynamicSystem`` alone: any state type)."""
 
     @property
     def actions(self) -> tuple[ActionName, ...]: ...
 
-    def successors(self, state: StateKey) -> frozenset: ...
+    def successors(self, state: S) -> frozenset[S]: ...
 
-    def results(self, action: ActionName, state: StateKey) -> frozenset | None:
+    def results(self, action: ActionName, state: S) -> frozenset[S] | None:
         """``alpha(s)``: the non-empty set of result states, ``None`` when not applicable."""
 
-    def des(self, state: StateKey) -> Fraction: ...
+    def des(self, state: S) -> Fraction: ...
 
     def des_denominator(self) -> int:
         """A common denominator ``D``: ``Des(s) * D`` is an integer for every state."""
 
-    def atoms(self, state: StateKey) -> Atoms: ...
+    def atoms(self, state: S) -> Atoms: ...
 
-    def label(self, state: StateKey) -> str: ...
+    def label(self, state: S) -> str: ...
 
 
 @dataclass(frozen=True)
