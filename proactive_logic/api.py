@@ -147,11 +147,10 @@ def check(system: System, property: str, policy: str, start: str | None = None, 
 def crosscheck(system: System, engines: Sequence[str] | None = None, lookahead: int | None = None) -> Report:
     """Every Opp_i(a, s, k), Eq and the choice at every named state, by each engine
     (default: every engine that takes the system), compared (``proactive crosscheck``)."""
-    from .engines.protocol import supports
-    from .vocabulary import CROSSCHECK_ENGINES
+    from .engines.protocol import crosscheck_engines as default_engines
 
     got = loaded(system)
-    names = list(engines) if engines is not None else [n for n in CROSSCHECK_ENGINES if supports(n, got.system) is None]
+    names = list(engines) if engines is not None else default_engines(got.system)
     return crosscheck_engines(got.system, [make_engine(n, got.system) for n in names], got.all_states(),
                               _lookahead(got, lookahead))
 

@@ -45,11 +45,6 @@ def engine_name(engine: str, encoding: str = AspEncoding.EXPLICIT) -> EngineName
 CLI_ENGINES = (EngineName.REFERENCE, EngineName.VECTOR, EngineName.ASP, EngineName.SMT)
 """The spellings ``--engine`` takes (the factored encoding is ``--asp-encoding``)."""
 
-CROSSCHECK_ENGINES = (EngineName.REFERENCE, EngineName.ASP, EngineName.ASP_FACTORED, EngineName.SMT)
-"""``crosscheck``'s default engines (``asp-factored`` for scenarios only): the
-definition and the two solvers; the vector engine is checked against the
-reference by the test suite and by ``--engines reference,vector``."""
-
 
 class Mode(StrEnum):
     """The paper's three proactive systems (section 4) and early integration
@@ -143,3 +138,19 @@ NO_INTENTION = "none"
 def count(n: int, word: str, plural: str | None = None) -> str:
     """``1 theorem``, ``2 theorems``, ``1,124 states``: a number and its noun, agreed."""
     return f"{n:,} {word if n == 1 else plural or word + 's'}"
+
+
+class PlannerName(StrEnum):
+    """HIRR's planners (``--planner``; any other unified-planning engine name is passed on)."""
+
+    IN_PROCESS = "in-process"            # the task grounded once by Fast Downward's translator, searched here
+    FAST_DOWNWARD = "fast-downward-opt"  # one Fast Downward process per query (unified-planning's engine)
+
+
+class PlanStatus(StrEnum):
+    """What a plan query answered: the one vocabulary of plan statuses."""
+
+    SOLVED = "solved"
+    FULFILLED = "fulfilled"    # the goal holds already: the empty plan, not an intention
+    UNSOLVABLE = "unsolvable"  # proved by the search or the planner
+    BUDGET = "budget"          # cut short (a node budget or a time limit): bounds only, never "unsolvable"

@@ -133,3 +133,13 @@ def test_prove_works_from_a_plain_checkout(tmp_path):
     ran = subprocess.run([sys.executable, "-m", "proactive_logic", "opps", "--state", "s2.0", "--json",
                           str(checkout / "examples" / "hiking")], cwd=tmp_path, env=env, capture_output=True, text=True)
     assert ran.returncode == 0, ran.stderr
+
+
+def test_one_registry_each_for_engines_and_checkers():
+    """Every engine and every checker the vocabulary names is in its table, which says what it does."""
+    from proactive_logic.engines.protocol import ENGINES
+    from proactive_logic.loop.check import CHECKERS
+
+    assert list(ENGINES) == list(vocabulary.EngineName) and all(e.does for e in ENGINES.values())
+    assert list(CHECKERS) == list(vocabulary.Checker) and all(c.does for c in CHECKERS.values())
+    assert set(vocabulary.PlanStatus) == {"solved", "fulfilled", "unsolvable", "budget"}

@@ -12,7 +12,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from ..engines.protocol import make_engine, supports
+from ..engines.protocol import crosscheck_engines, make_engine, supports
 from ..errors import ExitCode, InputError, one_line
 from ..hirr.files import recognize_files
 from ..limits import check_sensitivity_lookahead
@@ -29,7 +29,7 @@ from ..scenario.loading import load, load_scenario
 from ..scenario.system import ScenarioSystem
 from ..verify.crosscheck import crosscheck, crosscheck_early
 from ..verify.reproduce import TABLES, reproduce
-from ..vocabulary import CROSSCHECK_ENGINES, AspEncoding, EngineName, Mode, PictureFormat, count, words
+from ..vocabulary import AspEncoding, EngineName, Mode, PictureFormat, count, words
 from .common import answer, hint_path, incomplete, inside_slice, slice_states, shown, conventions_of, with_settings, lookahead_of, pipeline_of, print_json, start_of, write_output
 
 
@@ -160,7 +160,7 @@ def cmd_crosscheck(args: argparse.Namespace) -> int:
     if args.engines:
         names = [n.strip() for n in args.engines.split(",")]
     else:
-        names = [n for n in CROSSCHECK_ENGINES if supports(n, loaded.system) is None]
+        names = crosscheck_engines(loaded.system)
     for n in names:
         refused = supports(EngineName(n), loaded.system) if n in tuple(EngineName) else None
         if refused is not None:

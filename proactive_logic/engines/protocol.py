@@ -12,7 +12,8 @@ take; :func:`make_engine` refuses those with one line.
 
 from __future__ import annotations
 
-from typing import Iterable, Protocol
+from dataclasses import dataclass
+from typing import Callable, Iterable, Protocol
 
 from ..errors import InputError
 from ..model.conventions import DEFAULT, Conventions
@@ -32,14 +33,74 @@ class Engine(Protocol):
     def evaluate(self, state: StateKey, lookahead: int) -> Evaluation: ...
 
 
+def _reference(system: DynamicSystem, conventions: Conventions, timeout: float | None) -> Engine:
+    return ReferenceEngine(system, conventions)
+
+
+def _vector(system: DynamicSystem, conventions: Conventions, timeout: float | None) -> Engine:
+    from .arrays import ARRAY_STATES, ArrayEngine
+    from .vector import VectorEngine
+
+    if (isinstance(system, ExplicitSystem) and isinstance(system.states, CompactStates)
+            and len(system.states) >= ARRAY_STATES):
+        return ArrayEngine(system, conventions)      # the array path: large files are stored compactly
+    return VectorEngine(system, conventions)
+
+
+def _asp(encoding: AspEncoding) -> Callable[[DynamicSystem, Conventions, float | None], Engine]:
+    def make(system: DynamicSystem, conventions: Conventions, timeout: float | None) -> Engine:
+        from .asp import AspEngine
+
+        return AspEngine(system, conventions, encoding, timeout)
+    return make
+
+
+def _smt(system: DynamicSystem, conventions: Conventions, timeout: float | None) -> Engine:
+    from .smt import SmtEngine
+
+    return SmtEngine(system, conventions, timeout)
+
+
+@dataclass(frozen=True)
+class EngineEntry:
+    """One engine of the registry: how it is made and what it takes."""
+
+    name: EngineName
+    make: Callable[[DynamicSystem, Conventions, float | None], Engine]
+    does: str                       # one line, for --help and the docs
+    scenarios_only: bool = False    # it reads a scenario's rules (not an explicit system)
+    fused_des: bool = True          # it takes a Des fused from several humans'
+    crosscheck: bool = True         # among crosscheck's engines by default
+
+
+ENGINES: dict[EngineName, EngineEntry] = {e.name: e for e in (
+    EngineEntry(EngineName.REFERENCE, _reference, "the definitions, exact, memoised (the reference)"),
+    EngineEntry(EngineName.VECTOR, _vector, "the same definitions per state for all actions at once (numpy)",
+                crosscheck=False),
+    EngineEntry(EngineName.ASP, _asp(AspEncoding.EXPLICIT), "clingo on the explicit encoding (encodings/asp/)"),
+    EngineEntry(EngineName.ASP_FACTORED, _asp(AspEncoding.FACTORED),
+                "clingo on the factored encoding, which reads a scenario's rules", scenarios_only=True,
+                fused_des=False),
+    EngineEntry(EngineName.SMT, _smt, "z3 on exact reals (SMT-LIB)"),
+)}
+"""The engines (``--engine``, ``crosscheck --engines``): the one table the CLI, the
+façade, crosscheck and the tests read."""
+
+
 def supports(name: EngineName, system: DynamicSystem) -> str | None:
     """``None`` when engine ``name`` can evaluate ``system``, else why not."""
-    if name is EngineName.ASP_FACTORED:
-        if not isinstance(system, ScenarioSystem):
-            return "asp-factored needs a scenario directory, not an explicit system"
-        if system.scenario.desirability.fuse is not None:
-            return "asp-factored does not encode a Des fused from several humans' (use asp, the explicit encoding)"
+    entry = ENGINES[EngineName(name)]
+    if entry.scenarios_only and not isinstance(system, ScenarioSystem):
+        return f"{entry.name} needs a scenario directory, not an explicit system"
+    if not entry.fused_des and isinstance(system, ScenarioSystem) and system.scenario.desirability.fuse is not None:
+        return f"{entry.name} does not encode a Des fused from several humans' (use asp, the explicit encoding)"
     return None
+
+
+def crosscheck_engines(system: DynamicSystem) -> list[EngineName]:
+    """crosscheck's engines by default: those of the table marked so that take ``system``
+    (the first, the reference, is the baseline)."""
+    return [n for n, e in ENGINES.items() if e.crosscheck and supports(n, system) is None]
 
 
 def make_engine(name: str, system: DynamicSystem, conventions: Conventions = DEFAULT,
@@ -51,24 +112,7 @@ def make_engine(name: str, system: DynamicSystem, conventions: Conventions = DEF
     refused = supports(engine, system)
     if refused is not None:
         raise InputError(None, "engine", refused)
-    if engine is EngineName.REFERENCE:
-        return ReferenceEngine(system, conventions)
-    if engine is EngineName.VECTOR:
-        from .arrays import ARRAY_STATES, ArrayEngine
-        from .vector import VectorEngine
-
-        if (isinstance(system, ExplicitSystem) and isinstance(system.states, CompactStates)
-                and len(system.states) >= ARRAY_STATES):
-            return ArrayEngine(system, conventions)      # the array path: large files are stored compactly
-        return VectorEngine(system, conventions)
-    if engine in (EngineName.ASP, EngineName.ASP_FACTORED):
-        from .asp import AspEngine
-
-        encoding = AspEncoding.FACTORED if engine is EngineName.ASP_FACTORED else AspEncoding.EXPLICIT
-        return AspEngine(system, conventions, encoding, timeout)
-    from .smt import SmtEngine
-
-    return SmtEngine(system, conventions, timeout)
+    return ENGINES[engine].make(system, conventions, timeout)
 
 
 def engine_like(engine: Engine, system: DynamicSystem) -> Engine:

@@ -45,6 +45,7 @@ from . import compiled_observations
 from .cost_difference import cost_with_observations, cost_without_observations
 from .atom_text import normalize_atom
 from .grounded import GroundTask, PlanAnswer
+from ..vocabulary import PlanStatus
 from .landmarks import facts_of, hmax
 from .search import optimal_plan
 
@@ -279,9 +280,9 @@ def _through_plain(answer: PlanAnswer, must: bool, observations: Sequence[str]) 
     meets (it embeds the observations, or not) is exactly c(G).  No plan at
     all: both are infinite (and c(G, not O) is, whatever c(G), when O is empty)."""
     if answer.status == "unsolvable" or (not must and not observations):  # every plan embeds no observations
-        return PlanAnswer("unsolvable", None, None, answer.expanded, answer.seconds)
+        return PlanAnswer(PlanStatus.UNSOLVABLE, None, None, answer.expanded, answer.seconds)
     if answer.status == "solved":
         if embeds(answer.plan, observations) == must:
             return answer
-        return PlanAnswer("budget", None, None, answer.expanded, answer.seconds, answer.cost)
-    return PlanAnswer("budget", None, None, answer.expanded, answer.seconds, answer.lower)
+        return PlanAnswer(PlanStatus.BUDGET, None, None, answer.expanded, answer.seconds, answer.cost)
+    return PlanAnswer(PlanStatus.BUDGET, None, None, answer.expanded, answer.seconds, answer.lower)

@@ -36,6 +36,7 @@ from pathlib import Path
 from typing import Iterable, Sequence
 
 from .grounded import GroundTask, PlanAnswer
+from ..vocabulary import PlanStatus
 
 # Fast Downward's driver exit codes (driver/returncodes.py); A* stops at its first, optimal, plan
 SOLVED = (0,)
@@ -151,15 +152,15 @@ def solve(task: GroundTask, start: list[int], goal: tuple[list[int], list[int]],
             out, err = process.communicate(timeout=limit + KILL_MARGIN)  # its own limit first, ours as the last word
         except subprocess.TimeoutExpired:
             kill_group(process)
-            return PlanAnswer("budget", None, None, 0, time.perf_counter() - t0)
+            return PlanAnswer(PlanStatus.BUDGET, None, None, 0, time.perf_counter() - t0)
         except BaseException:  # Ctrl-C or SIGTERM: stop Fast Downward too
             kill_group(process)
             raise
     seconds = time.perf_counter() - t0
     if process.returncode in UNSOLVABLE:
-        return PlanAnswer("unsolvable", None, None, 0, seconds)
+        return PlanAnswer(PlanStatus.UNSOLVABLE, None, None, 0, seconds)
     if process.returncode in OUT_OF_TIME:
-        return PlanAnswer("budget", None, None, 0, seconds, _lower_bound(out) if search == OPTIMAL else None)
+        return PlanAnswer(PlanStatus.BUDGET, None, None, 0, seconds, _lower_bound(out) if search == OPTIMAL else None)
     if process.returncode not in SOLVED or not plan_file.is_file():
         last = next((line for line in reversed((err + out).splitlines()) if line.strip()), "")
         raise RuntimeError(f"Fast Downward exited with {process.returncode}" + (f": {last.strip()}" if last else ""))
@@ -167,8 +168,8 @@ def solve(task: GroundTask, start: list[int], goal: tuple[list[int], list[int]],
     plan = tuple(task.actions[int(re.match(r"a(\d+)", n).group(1))].name for n in names)
     cost = sum(costs[n] for n in names)
     if search == OPTIMAL:
-        return PlanAnswer("solved", cost, plan, 0, seconds)
-    return PlanAnswer("budget", None, plan, 0, seconds, None, cost)
+        return PlanAnswer(PlanStatus.SOLVED, cost, plan, 0, seconds)
+    return PlanAnswer(PlanStatus.BUDGET, None, plan, 0, seconds, None, cost)
 
 
 def _lower_bound(output: str) -> int | None:
@@ -190,11 +191,11 @@ def solve_query(task: GroundTask, state: Iterable[str], goal_pos: Iterable[str],
     goal = task.goal_indices(goal_pos, goal_neg, state)
     obs_ids = task.observed_ops(observations)
     if goal is None or set(goal[0]) & set(goal[1]):
-        return PlanAnswer("unsolvable", None, None, 0, 0.0)
+        return PlanAnswer(PlanStatus.UNSOLVABLE, None, None, 0, 0.0)
     if must and not all(obs_ids):
-        return PlanAnswer("unsolvable", None, None, 0, 0.0)  # an observation no action produces is never embedded
+        return PlanAnswer(PlanStatus.UNSOLVABLE, None, None, 0, 0.0)  # an observation no action produces is never embedded
     if not must and not obs_ids:
-        return PlanAnswer("unsolvable", None, None, 0, 0.0)  # every plan embeds the empty sequence
+        return PlanAnswer(PlanStatus.UNSOLVABLE, None, None, 0, 0.0)  # every plan embeds the empty sequence
     if not must and not all(obs_ids):
         obs_ids, must = (), True  # no plan embeds them: c(G, not O) = c(G)
     goal = (sorted(set(goal[0])), sorted(set(goal[1])))

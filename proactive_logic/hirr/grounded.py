@@ -30,7 +30,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
-from typing import Iterable, Literal
+from typing import Iterable
+
+from ..vocabulary import PlanStatus
 
 from .atom_text import normalize_atom, parse_atom
 from .fd_translate import RawGrounding, Unsupported, ground_with_fd
@@ -168,7 +170,7 @@ class PlanAnswer:
     then ``lower`` is a proved lower bound on the cheapest cost when the
     search has one, and ``upper`` the cost of the cheapest plan it found
     (``plan``), not proved cheapest."""
-    status: Literal["solved", "unsolvable", "budget"]
+    status: PlanStatus  # solved, unsolvable or budget
     cost: int | None
     plan: tuple[str, ...] | None
     expanded: int

@@ -35,7 +35,6 @@ import tempfile
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
-from enum import Enum
 from typing import Iterator, Sequence
 
 from ..errors import SolverError, SolverTimeout, SolverUnsupported
@@ -43,6 +42,7 @@ from ..model.atoms import split_atom
 from ..model.system import Atoms, Goal
 from ..scenario.pddl import PddlModel
 from ..scenario.pddl_data import UNIFIED_PLANNING
+from ..vocabulary import PlannerName, PlanStatus
 from .cost_difference import cost_with_observations, cost_without_observations
 from .fd_translate import Unsupported
 from . import compiled_observations
@@ -51,8 +51,8 @@ from .grounded import GroundTask, PlanAnswer, UngroundedAtom, ground_task
 from .relevance import Targets
 from .search import optimal_plan
 
-IN_PROCESS = "in-process"
-FAST_DOWNWARD = "fast-downward-opt"
+IN_PROCESS = PlannerName.IN_PROCESS
+FAST_DOWNWARD = PlannerName.FAST_DOWNWARD
 DEFAULT_PLANNER = IN_PROCESS
 DEFAULT_TIMEOUT = 60.0
 NODE_BUDGET = 2_000_000
@@ -83,12 +83,6 @@ def private_directory() -> Iterator[None]:
             yield
         finally:
             os.chdir(previous)
-
-
-class PlanStatus(str, Enum):
-    SOLVED = "solved"
-    FULFILLED = "fulfilled"  # the goal holds already: the empty plan, not an intention
-    UNSOLVABLE = "unsolvable"  # proved by the search or the planner
 
 
 @dataclass(frozen=True)
@@ -294,7 +288,7 @@ class Planner:
         where = f"planner {FAST_DOWNWARD} (goal {goal.name}" + (", observations compiled)" if observations else ")")
         left = self.timeout - (time.perf_counter() - start)
         if left <= 0 or task.conditional:
-            return PlanAnswer("budget", None, None, 0, time.perf_counter() - start)
+            return PlanAnswer(PlanStatus.BUDGET, None, None, 0, time.perf_counter() - start)
         pos, neg = _goal_atoms(goal)
         self.stats.fallbacks += 1
         self.stats.calls += 1

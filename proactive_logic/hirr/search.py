@@ -28,6 +28,7 @@ from collections import deque
 from typing import Iterable
 
 from .grounded import GroundTask, PlanAnswer
+from ..vocabulary import PlanStatus
 
 TIES = """Among the cheapest plans the search returns the one whose action names, read
 in order, are greatest in code-point order (with unit costs exactly; with
@@ -181,7 +182,7 @@ def solve(task: GroundTask, state: Iterable[str], goal_pos: Iterable[str],
     start_idx = task.state_indices(state)
     goal = task.goal_indices(goal_pos, goal_neg, state)
     if goal is None:
-        return PlanAnswer("unsolvable", None, None, 0, time.perf_counter() - t0)
+        return PlanAnswer(PlanStatus.UNSOLVABLE, None, None, 0, time.perf_counter() - t0)
     obs_ids: tuple[frozenset[int], ...] = ()
     forced: tuple[int, ...] = ()
     if obs_mode is not None:
@@ -193,7 +194,7 @@ def solve(task: GroundTask, state: Iterable[str], goal_pos: Iterable[str],
     m = len(obs_ids)
     if obs_mode == "not_obs" and m == 0:
         # every plan embeds the empty sequence: no plan avoids it
-        return PlanAnswer("unsolvable", None, None, 0, time.perf_counter() - t0)
+        return PlanAnswer(PlanStatus.UNSOLVABLE, None, None, 0, time.perf_counter() - t0)
     if obs_mode is None:
         return _run(task, comp, start, gp, gn, None, None, node_budget, time_budget, t0)
     if obs_mode == "obs" and m == 0:
@@ -202,7 +203,7 @@ def solve(task: GroundTask, state: Iterable[str], goal_pos: Iterable[str],
         # an observation no ground op can produce is never embedded: c(G,¬O)=c(G)
         return _run(task, comp, start, gp, gn, None, None, node_budget, time_budget, t0)
     if obs_mode == "obs" and any(not ids for ids in obs_ids):
-        return PlanAnswer("unsolvable", None, None, 0, time.perf_counter() - t0)
+        return PlanAnswer(PlanStatus.UNSOLVABLE, None, None, 0, time.perf_counter() - t0)
     rest = None
     if obs_mode == "obs":  # A*: the observations not yet embedded must still be done, each at its cheapest
         rest = [0] * (m + 1)

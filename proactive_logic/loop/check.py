@@ -14,6 +14,7 @@ reference simulator before returning it.
 from __future__ import annotations
 
 import time
+from typing import Callable
 from dataclasses import dataclass
 
 from ..errors import InputError
@@ -73,27 +74,57 @@ def default_checker(cyclic: bool) -> Checker:
     return Checker.EXPLICIT if cyclic else Checker.ASP
 
 
+def _asp(graph: LoopGraph | Reachable, formula: Formula, timeout: float | None, progress) -> Trace | None:
+    if isinstance(graph, LoopGraph):
+        return asp_check.find_violation(graph, formula, timeout, progress)
+    return lasso_check.find_violation(graph, formula, timeout, progress)
+
+
+def _explicit(graph: LoopGraph | Reachable, formula: Formula, timeout: float | None, progress) -> Trace | None:
+    if isinstance(graph, LoopGraph):
+        return explicit_check.find_violation(graph, formula, timeout)
+    return product.find_violation(graph, formula, timeout)
+
+
+def _storm(graph: LoopGraph | Reachable, formula: Formula, timeout: float | None, progress) -> Trace | None:
+    mdp = of_positions(graph) if isinstance(graph, LoopGraph) else of_reachable(graph)
+    if storm_check.holds(mdp, graph.loop, formula):
+        return None
+    found = _explicit(graph, formula, timeout, None)     # Storm gives verdicts only
+    if found is None:
+        raise ReplayFailure("storm", "Storm says the formula is violated, the explicit checker finds no "
+                                     "violating trace")
+    return found
+
+
+@dataclass(frozen=True)
+class CheckerEntry:
+    """One checker of the registry: its search and what it gives."""
+
+    name: Checker
+    find: Callable[[LoopGraph | Reachable, Formula, float | None, object], Trace | None]
+    does: str
+    own_traces: bool = True      # its counterexamples are its own (Storm's verdict is its own, the trace the explicit checker's)
+
+
+CHECKERS: dict[Checker, CheckerEntry] = {c.name: c for c in (
+    CheckerEntry(Checker.ASP, _asp, "clingo: encodings/asp/loop.lp (bounded, acyclic), lasso.lp (cycles); shortest answers"),
+    CheckerEntry(Checker.EXPLICIT, _explicit, "Python: progression (bounded, acyclic), the automaton product (cycles)"),
+    CheckerEntry(Checker.STORM, _storm, "Storm through stormpy: the loop as an MDP, LTL by its own automata; verdicts",
+                 own_traces=False),
+)}
+"""The closed-loop checkers (``check --checker``): the one table the CLI, the façade and the tests read."""
+
+
 def find_violation(graph: LoopGraph | Reachable, formula: Formula, checker: str, timeout: float | None = None,
                    progress=None) -> Trace | None:
     """A violating trace of ``graph`` (the loop to H or to its acyclic end: :class:`LoopGraph`;
     with cycles: :class:`Reachable`), or ``None``."""
-    positional = isinstance(graph, LoopGraph)
-    if checker == Checker.ASP:
-        return (asp_check.find_violation(graph, formula, timeout, progress) if positional
-                else lasso_check.find_violation(graph, formula, timeout, progress))
-    if checker == Checker.EXPLICIT:
-        return explicit_check.find_violation(graph, formula, timeout) if positional else \
-            product.find_violation(graph, formula, timeout)
-    if checker == Checker.STORM:
-        mdp = of_positions(graph) if positional else of_reachable(graph)
-        if storm_check.holds(mdp, graph.loop, formula):
-            return None
-        found = find_violation(graph, formula, Checker.EXPLICIT, timeout)     # Storm gives verdicts only
-        if found is None:
-            raise ReplayFailure("storm", "Storm says the formula is violated, the explicit checker finds no "
-                                         "violating trace")
-        return found
-    raise InputError(None, "checker", f"unknown checker {checker!r} (expected one of {words(Checker)})")
+    try:
+        entry = CHECKERS[Checker(checker)]
+    except ValueError:
+        raise InputError(None, "checker", f"unknown checker {checker!r} (expected one of {words(Checker)})") from None
+    return entry.find(graph, formula, timeout, progress)
 
 
 def check(loop: ClosedLoop, start: StateKey, formula: Formula, length: int | None, checker: str | None = None,
