@@ -10,7 +10,14 @@ from hypothesis import HealthCheck, settings
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-settings.register_profile("ci", max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+from budget import PROFILE  # noqa: E402
+"""Which tests run: ``default`` (what CI runs: every test but the long ones, hypothesis
+at 50 examples a property) or ``long`` (everything, 300 examples a property); see the
+README's Tests section."""
+if PROFILE not in ("default", "long"):
+    raise pytest.UsageError(f"PROACTIVE_TEST_PROFILE={PROFILE!r}: expected default or long")
+settings.register_profile("ci", max_examples=300 if PROFILE == "long" else 50, deadline=None,
+                          suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("dev", max_examples=60, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
@@ -39,8 +46,53 @@ SLOW_FIRST = ("test_proofs.py::test_each_theorem_at_the_full_bound", "test_concu
               "test_check.py::test_both_checkers", "test_engine.py::test_engine_equals", "test_planning.py::test_in_process")
 
 
-def pytest_collection_modifyitems(items):
-    """The long tests first, so that the two workers (pytest-xdist) end together."""
+LONG = (
+    "tests/test_unbounded.py::test_the_unbounded_definitions_give_the_reference_values_on_a_concrete_system",
+    "tests/test_unbounded.py::test_a_false_statement_is_not_proved",
+    "tests/test_unbounded.py::test_the_stored_queries_are_the_ones_prove_writes",
+    "tests/test_check.py::test_an_explicit_system_needs_its_properties_file_named",
+    "tests/test_cli.py::test_export_then_opps_on_the_file",
+    "tests/test_planning.py::test_in_process_equals_fast_downward_on_the_scenarios",
+    "tests/test_concurrency.py::test_concurrent_runs_in_one_directory_agree_with_a_run_alone[fast-downward-opt",
+    "tests/test_export.py::test_the_whole_hiking_system_answers_as_the_scenario",
+    "tests/test_export.py::test_opps_json_on_the_export_is_the_scenarios",
+    "tests/test_proofs.py::test_each_theorem_at_the_full_bound",
+    "tests/test_synthesis.py::test_early_policy_with_a_formula_on_des",
+    "tests/test_synthesis.py::test_a_slanted_region_is_given_as_cells_that_match_check_everywhere",
+    "tests/test_types.py::test_no_type_error_where_none_may_be_and_never_more_than_the_baseline",  # .ci/run runs it
+    "tests/test_contracts.py::test_a_real_memory_limit_is_one_line_and_exit_6",
+    "tests/test_cyclic.py::test_the_daily_properties_are_as_expected_with_every_checker[asp]",
+    "tests/test_export.py::test_a_slice_at_given_states_keeps_their_names",
+    "tests/test_synthesis.py::test_a_region_of_boxes_in_two_values_matches_check",
+    # SIGTERM as SIGINT: the same handler, the other exit code (130 runs by default)
+    "tests/test_hostile.py::test_a_signal_ends_a_command_with_its_exit_code_and_no_traceback[15-143]",
+    "tests/test_sweep.py::test_a_signal_stops_the_cluster_at_once[15-143-terminated]",
+    "tests/test_signals.py::test_prove_ends_promptly_inside_the_solvers[15-143]",
+    "tests/test_signals.py::test_recognize_ends_promptly_and_kills_the_planner[15-143]",
+    # no line wider than the terminal: 80 columns by default, 100 and 120 as well in the long profile
+    "tests/test_newcomer.py::test_no_line_is_wider_than_the_terminal[100-",
+    "tests/test_newcomer.py::test_no_line_is_wider_than_the_terminal[120-",
+)
+"""The long profile's own tests (node id prefixes), measured with ``--durations``: each
+takes long and covers what a faster test covers on smaller inputs; they run with
+``PROACTIVE_TEST_PROFILE=long``, and so does ``@pytest.mark.long``."""
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "long: run only in the long profile (PROACTIVE_TEST_PROFILE=long)")
+
+
+def pytest_collection_modifyitems(config, items):
+    """The long tests first, so that the two workers (pytest-xdist) end together; in
+    the default profile the long profile's own tests are left out (deselected)."""
+    if PROFILE != "long":
+        kept, left = [], []
+        for item in items:
+            long = item.get_closest_marker("long") is not None or item.nodeid.startswith(LONG)
+            (left if long else kept).append(item)
+        if left:
+            config.hook.pytest_deselected(items=left)
+            items[:] = kept
     items.sort(key=lambda item: not any(mark in item.nodeid for mark in SLOW_FIRST))
 
 

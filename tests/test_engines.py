@@ -5,6 +5,7 @@ from fractions import Fraction
 
 import pytest
 from hypothesis import given, settings, strategies as st
+from budget import examples
 
 from proactive_logic.engines.asp import AspEngine
 from proactive_logic.model.conventions import DEFAULT, INF_EMPTY_ONE, STUTTERING
@@ -114,7 +115,7 @@ def test_asp_equals_reference_on_random_systems(sys_, conventions):
         same_values(reference, asp, s, sys_.lookahead)
 
 
-@settings(max_examples=300)
+@settings(max_examples=examples(300))
 @given(explicit_systems(max_states=7, max_actions=4), CONVENTIONS)
 def test_vector_equals_reference_on_random_systems(sys_, conventions):
     reference, vector = ReferenceEngine(sys_, conventions), VectorEngine(sys_, conventions)
@@ -123,7 +124,7 @@ def test_vector_equals_reference_on_random_systems(sys_, conventions):
         assert vector.evaluate(s, sys_.lookahead).opportunities == reference.evaluate(s, sys_.lookahead).opportunities
 
 
-@settings(max_examples=300)
+@settings(max_examples=examples(300))
 @given(explicit_systems(max_states=7, max_actions=4), CONVENTIONS, st.booleans())
 def test_the_array_path_equals_reference_on_random_systems(sys_, conventions, compact):
     if compact:   # the storage of large files
@@ -136,7 +137,7 @@ def test_the_array_path_equals_reference_on_random_systems(sys_, conventions, co
         assert arrays.evaluate(s, sys_.lookahead).opportunities == reference.evaluate(s, sys_.lookahead).opportunities
 
 
-@settings(max_examples=int(__import__("os").environ.get("SMT_EXAMPLES", 300)))
+@settings(max_examples=int(__import__("os").environ.get("SMT_EXAMPLES", examples(300))))
 @given(explicit_systems(max_states=5), CONVENTIONS)
 def test_smt_equals_reference_on_random_systems(sys_, conventions):
     reference, smt = ReferenceEngine(sys_, conventions), SmtEngine(sys_, conventions)

@@ -7,6 +7,7 @@ import json
 
 import pytest
 from hypothesis import given, settings, strategies as st
+from budget import examples
 
 from conftest import ROOT
 from proactive_logic.cli import main
@@ -75,7 +76,7 @@ def test_an_explicit_system_has_eqm_only(tmp_path, capsys):
     assert err.count("\n") == 1 and "--mode" in err
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(system=explicit_systems(max_states=5, max_actions=3, max_horizon=3), conventions=st.sampled_from(sorted(NAMED)))
 def test_every_degree_of_random_systems_is_derived_exactly(system, conventions):
     conv = NAMED[conventions]

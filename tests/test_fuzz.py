@@ -34,7 +34,8 @@ from proactive_logic.errors import ExitCode
 ROOT = Path(__file__).resolve().parent.parent
 HIKING = ROOT / "examples" / "hiking"
 BREAKFAST = ROOT / "examples" / "breakfast"
-EXAMPLES = int(os.environ.get("PROACTIVE_FUZZ_EXAMPLES", 250))
+EXAMPLES = int(os.environ.get("PROACTIVE_FUZZ_EXAMPLES",
+                              250 if os.environ.get("PROACTIVE_TEST_PROFILE") == "long" else 60))
 DOCUMENTED = {int(c) for c in ExitCode} - {int(ExitCode.INTERNAL)}
 
 AWKWARD = [b"\x00", b"\n", b"\r", b"\t", b"\x7f", b"\xff", b"\xc3\xa9", "\u2028".encode(), b'"', b"'", b"\\", b"{", b"}",

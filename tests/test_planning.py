@@ -138,7 +138,7 @@ def test_in_process_equals_fast_downward_on_the_scenarios(name):
             statuses.add(got.status)
     assert PlanStatus.SOLVED in statuses and mine.stats.fallbacks == 0 and mine.stats.calls == 0
     if name.startswith("hiking"):
-        assert statuses == set(PlanStatus)
+        assert statuses == {PlanStatus.SOLVED, PlanStatus.FULFILLED, PlanStatus.UNSOLVABLE}  # never "budget" when finished
 
 
 def test_in_process_equals_fast_downward_on_breakfast():

@@ -21,6 +21,7 @@ from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
+from budget import examples
 
 import pddl_domains as pd
 from conftest import ROOT
@@ -197,7 +198,7 @@ def relaxed_reachable(task, start, banned=None, only=None) -> set[int]:
     return reached
 
 
-@settings(max_examples=200, **SETTINGS)
+@settings(max_examples=examples(200), **SETTINGS)
 @given(seed=st.integers(0, 2**32 - 1))
 def test_landmarks_are_the_facts_nothing_reaches_the_goal_without(seed):
     task, start = random_task(seed)
@@ -213,7 +214,7 @@ def test_landmarks_are_the_facts_nothing_reaches_the_goal_without(seed):
         assert got == expected, (seed, g)
 
 
-@settings(max_examples=200, **SETTINGS)
+@settings(max_examples=examples(200), **SETTINGS)
 @given(seed=st.integers(0, 2**32 - 1), preferred=st.sets(st.integers(0, 9), max_size=4))
 def test_a_relaxed_plan_reaches_its_goal_in_the_relaxation(seed, preferred):
     task, start = random_task(seed)

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import pytest
 from hypothesis import given, settings, strategies as st
+from budget import examples
 
 from proactive_logic.engines.reference import ReferenceEngine
 from proactive_logic.engines.vector import VectorEngine
@@ -45,7 +46,7 @@ def both(text: str | bytes):
 
 # -- the compact reader ---------------------------------------------------------------------
 
-@settings(max_examples=150)
+@settings(max_examples=examples(150))
 @given(explicit_systems(max_states=7, max_actions=3), st.sampled_from([None, 1, 2]), st.booleans())
 def test_the_compact_reader_reads_every_system_as_the_small_reader_does(system, indent, spaced):
     data = explicit_system_to_dict(system)
@@ -93,7 +94,7 @@ def test_the_two_readers_give_the_same_line_on_a_mutated_file(old, new):
     assert isinstance(small, str), "every mutation here is an error"
 
 
-@settings(max_examples=300)
+@settings(max_examples=examples(300))
 @given(st.data())
 def test_the_two_readers_agree_on_randomly_mutated_bytes(data):
     text = VALID.encode()

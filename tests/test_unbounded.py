@@ -16,6 +16,7 @@ from pathlib import Path
 import pytest
 import z3
 from hypothesis import example, given, settings, strategies as st
+from budget import examples
 
 from proactive_logic.cli import main
 from proactive_logic.engines.reference import ReferenceEngine
@@ -208,7 +209,7 @@ def test_the_json_scope_of_each_record(tmp_path, capsys):
 unit_fractions = st.fractions(min_value=0, max_value=1, max_denominator=12)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(mode=st.sampled_from(["clamp", "set", "additive", "multiplicative"]), d=unit_fractions, e=unit_fractions)
 def test_the_proofs_des_changes_are_the_codes(mode, d, e):
     from proactive_logic.model.des_change import DesChange
