@@ -24,7 +24,7 @@ sys.path.insert(0, str(ROOT))
 
 from proactive_logic.loop.check import check  # noqa: E402
 from proactive_logic.loop.closed_loop import Policy, loop_of  # noqa: E402
-from proactive_logic.loop.synthesis import Synthesizer  # noqa: E402
+from proactive_logic.synthesis.synthesizer import Synthesizer  # noqa: E402
 from proactive_logic.ltlf.syntax import parse  # noqa: E402
 from proactive_logic.scenario.loading import load  # noqa: E402
 from proactive_logic.scenario.values import parameter  # noqa: E402

@@ -216,8 +216,8 @@ def synthesize(scenario: System, property: str, policy: str, vary: Sequence[str]
                lookahead: int | None = None, checker: str = "asp"):
     """The values of the Des rules named in ``vary`` (each in ``ranges``, default [0, 1])
     for which ``property`` holds on the closed loop of ``policy`` (``proactive
-    synthesize``): a :class:`~.loop.synthesis.Synthesis`, its ``boxes`` exact."""
-    from .loop.synthesis import Synthesizer
+    synthesize``): a :class:`~.synthesis.synthesizer.Synthesis`, its ``boxes`` exact."""
+    from .synthesis.synthesizer import Synthesizer
     from .scenario.values import parameter
 
     got = loaded(scenario)

@@ -16,7 +16,7 @@ from conftest import ROOT
 from proactive_logic.cli import main
 from proactive_logic.loop.check import check
 from proactive_logic.loop.closed_loop import Policy, loop_of
-from proactive_logic.loop.synthesis import Synthesizer
+from proactive_logic.synthesis.synthesizer import Synthesizer
 from proactive_logic.ltlf.syntax import parse
 from proactive_logic.pipeline.decision import Pipeline
 from proactive_logic.scenario.loading import Loaded, load

@@ -1,5 +1,5 @@
 """``proactive synthesize``: values of Des rules (and e) for which a property
-holds on every trace of the closed loop (:mod:`proactive_logic.loop.synthesis`).
+holds on every trace of the closed loop (:mod:`proactive_logic.synthesis.synthesizer`).
 
 The witness is re-checked by ``proactive check`` itself -- the command's own
 code, given ``--set`` with the witness's values, with the other checker and
@@ -25,8 +25,8 @@ import shlex
 from ..errors import ExitCode, InputError
 from ..loop.check import check_vocabulary, mentions_intention
 from ..loop.closed_loop import Policy, loop_of
-from ..loop.region import essential
-from ..loop.synthesis import Synthesis, Synthesizer
+from ..synthesis.region import essential
+from ..synthesis.synthesizer import Synthesis, Synthesizer
 from ..ltlf.syntax import parse
 from ..pipeline.decision import Pipeline
 from ..progress import Progress

@@ -52,8 +52,8 @@ from ..scenario.values import Parameter, with_values
 from ..model.conventions import pool_indices
 from ..model.opportunity import Opportunity
 from ..vocabulary import Mode, PolicyName, Source
-from .check import Verdict, check, mentions_intention, reached
-from .closed_loop import Policy, loop_of
+from ..loop.check import Verdict, check, mentions_intention, reached
+from ..loop.closed_loop import Policy, loop_of
 from .linear import Atom, Linear, Terms, before
 from .region import Box, Region, number, unknown
 
