@@ -27,7 +27,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from proactive_logic.loop.sweep import Question, _result, axes_of, cells_of, sweep, sweep_cell  # noqa: E402
+from proactive_logic.sweeps.cells import Question, _result, axes_of, cells_of, sweep, sweep_cell  # noqa: E402
 from proactive_logic.scenario.loading import load  # noqa: E402
 from proactive_logic.vocabulary import PolicyName  # noqa: E402
 

@@ -194,10 +194,10 @@ def sweep(scenario: str | Path, grid: Sequence[str], state: str | None = None, p
     """The decision (or, with ``property``, the closed loop's verdict) in every cell of a
     grid of parameter values (``proactive sweep``), e.g. ``grid=["dirty_dishes=0..1/2",
     "K=1..2"]``, on an embedded Dask cluster of ``workers`` processes: a
-    :class:`~.loop.sweep.Sweep`, its ``to_json()`` the command's JSON."""
+    :class:`~.sweeps.cells.Sweep`, its ``to_json()`` the command's JSON."""
     import os
 
-    from .loop.sweep import Question, axes_of, default_policy, run_states, sweep as sweep_cells
+    from .sweeps.cells import Question, axes_of, default_policy, run_states, sweep as sweep_cells
     from .vocabulary import PolicyName
 
     got = loaded(scenario)
@@ -241,7 +241,7 @@ def draw(system, run: str | None = None, format: str = "svg", lookahead: int | N
     """The free-run from ``start`` drawn (``proactive graph``), or an observed ``run``
     with the robot's choice at each step in the run's mode; given a :func:`sweep`'s
     answer, its heatmap (``sweep --picture``): SVG, PNG or DOT bytes."""
-    from .loop.sweep import Sweep
+    from .sweeps.cells import Sweep
     from .picture.draw import render
     from .picture.scene import build_scene, run_overlay
 

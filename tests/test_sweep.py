@@ -25,9 +25,9 @@ from proactive_logic.cli import main
 from proactive_logic.engines.vector import VectorEngine
 from proactive_logic.loop.check import check, mentions_intention
 from proactive_logic.loop.closed_loop import Policy, loop_of
-from proactive_logic.loop.sweep import Question, axes_of, cells_of, sweep
+from proactive_logic.sweeps.cells import Question, axes_of, cells_of, sweep
 from proactive_logic.ltlf.syntax import parse
-from proactive_logic.pipeline import cluster
+from proactive_logic.sweeps import cluster
 from proactive_logic.pipeline.decision import Pipeline
 from proactive_logic.picture.heatmap import heatmap
 from proactive_logic.scenario.loading import Loaded, load
@@ -232,7 +232,7 @@ def test_every_cell_is_reported_as_it_finishes(scheduler):
 def test_bad_input_is_one_line_and_exit_2(capsys, tmp_path, monkeypatch, extra, message):
     monkeypatch.chdir(tmp_path)
     if "--scheduler" not in extra:  # refused before any cluster starts
-        monkeypatch.setattr("proactive_logic.loop.sweep.run_cells", lambda *a, **k: pytest.fail("a cluster started"))
+        monkeypatch.setattr("proactive_logic.sweeps.cells.run_cells", lambda *a, **k: pytest.fail("a cluster started"))
     assert main(["sweep", "hiking", *extra]) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1, err

@@ -20,7 +20,7 @@ from ..io.files import check_writable, distinct_outputs, write_atomically
 from ..io.resources import DEFAULT_SCENARIO, resolve
 from ..loop.check import check_vocabulary, mentions_intention
 from ..loop.closed_loop import Policy, loop_of
-from ..loop.sweep import Question, Sweep, axes_of, cells_of, default_policy, label, run_states, sweep
+from ..sweeps.cells import Question, Sweep, axes_of, cells_of, default_policy, label, run_states, sweep
 from ..ltlf.syntax import parse
 from ..progress import Progress
 from ..report.table import fill, render
@@ -188,8 +188,8 @@ def bounded_records(bounded: list, args: argparse.Namespace, out: Path, progress
             records.append(run_theorem(t, args.bound, args.lookahead, out, args.solver_timeout))
             progress.advance()
         return records
-    from ..pipeline.cluster import run_cells
-    from ..verify.sweep import prove_cell, record_of
+    from ..sweeps.cluster import run_cells
+    from ..sweeps.proofs import prove_cell, record_of
 
     progress.working_on(f"{count(len(bounded), 'theorem')} on Dask")
     ran = run_cells(prove_cell, [(t.name, args.bound, args.lookahead, str(out), args.solver_timeout) for t in bounded],

@@ -16,7 +16,7 @@ import io
 import math
 
 from ..errors import InputError
-from ..loop.sweep import FAILED, Sweep
+from ..sweeps.cells import FAILED, Sweep
 from ..scenario.values import shown_value
 from .marks import FONT, SIZE, TITLE_SIZE, fold_to, width
 

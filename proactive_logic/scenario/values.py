@@ -30,7 +30,7 @@ EFFECT = "e"
 LOOKAHEAD = "K"
 MAX_GRID = 1_000
 """The most steps one grid axis may have (N <= 1,000 in ``LO..HI/N``, at most 1,001 values;
-a sweep's cells are bounded too: :data:`proactive_logic.loop.sweep.MAX_CELLS`)."""
+a sweep's cells are bounded too: :data:`proactive_logic.sweeps.cells.MAX_CELLS`)."""
 
 
 @dataclass(frozen=True)

@@ -4,7 +4,7 @@ A grid is one or more axes (``--grid``, read by
 :func:`~proactive_logic.scenario.values.grid`); its cells are every
 combination of their values, the first axis varying slowest, numbered from 0
 in that order.  Each cell is one task (:func:`sweep_cell`, run on Dask by
-:func:`~proactive_logic.pipeline.cluster.run_cells`): it loads the scenario
+:func:`~proactive_logic.sweeps.cluster.run_cells`): it loads the scenario
 where it runs, changes the cell's values
 (:func:`~proactive_logic.scenario.values.with_values`) and answers with a
 plain dict -- the verdict of ``--property`` on the policy's closed loop, or
@@ -29,14 +29,14 @@ from ..engines.protocol import make_engine
 from ..errors import ExitCode, InputError, ProactiveError, one_line
 from ..ltlf.syntax import parse
 from ..pipeline.activity import decision_activity
-from ..pipeline.cluster import Crashed, run_cells
+from .cluster import Crashed, run_cells
 from ..pipeline.decision import Pipeline
 from ..scenario.loading import Loaded, load_scenario
 from ..scenario.system import ScenarioSystem
 from ..scenario.values import Parameter, grid, shown_value, with_values
 from ..vocabulary import Checker, EngineName, Mode, PolicyName
-from .check import check, check_vocabulary, mentions_intention
-from .closed_loop import Policy, loop_of
+from ..loop.check import check, check_vocabulary, mentions_intention
+from ..loop.closed_loop import Policy, loop_of
 
 FORMAT = "proactive-logic/sweep@1"
 MAX_CELLS = 10_000
@@ -292,7 +292,7 @@ def _chosen(loaded: Loaded, decision) -> dict | None:
 # -- every cell ----------------------------------------------------------------------------
 def sweep(loaded: Loaded, q: Question, axes: list[Axis], workers: int | None = None, scheduler: str | None = None,
           on_done: Callable[[Cell, dict], None] | None = None) -> Sweep:
-    """Every cell of the grid (on Dask, :func:`~proactive_logic.pipeline.cluster.run_cells`), in order."""
+    """Every cell of the grid (on Dask, :func:`~proactive_logic.sweeps.cluster.run_cells`), in order."""
     assert loaded.scenario is not None
     cells = cells_of(axes)
     states = run_states(loaded, q) if q.property is None else []

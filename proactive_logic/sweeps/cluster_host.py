@@ -1,5 +1,5 @@
 """The embedded Dask cluster in a process of its own: a script run by
-:mod:`proactive_logic.pipeline.cluster` (it imports nothing of the package;
+:mod:`proactive_logic.sweeps.cluster` (it imports nothing of the package;
 the workers it starts do, to run the cells).
 
     python cluster_host.py WORKERS LOCAL_DIRECTORY

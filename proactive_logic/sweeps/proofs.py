@@ -1,5 +1,5 @@
 """``proactive prove --sweep``: the bounded catalogue, one Dask task per theorem
-(:func:`~proactive_logic.pipeline.cluster.run_cells`).
+(:func:`~proactive_logic.sweeps.cluster.run_cells`).
 
 :func:`prove_cell` runs in a worker: it finds the theorem by name (a theorem's
 property is a function, sent by name, not by value) and returns its record
@@ -14,10 +14,10 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import ExitCode, ProactiveError, one_line
-from ..pipeline.cluster import Crashed
+from .cluster import Crashed
 from ..vocabulary import Outcome
-from .catalogue import CATALOGUE
-from .prover import ProofRecord, Theorem, run_theorem
+from ..verify.catalogue import CATALOGUE
+from ..verify.prover import ProofRecord, Theorem, run_theorem
 
 FIELDS = ("outcome", "scope", "z3", "cvc5", "seconds", "file", "states", "lookahead")
 
