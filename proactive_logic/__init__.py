@@ -30,7 +30,7 @@ _WHERE = {
     "builtin_scenario": ".scenario.loading", "load": ".scenario.loading",
     "DynamicSystem": ".model.system", "ExplicitState": ".model.system", "ExplicitSystem": ".model.system",
     "Goal": ".model.system", "Literal": ".model.system",
-    "read_scenario": ".scenario.reading",
+    "read_scenario": ".scenario.scenario_toml",
     "Scenario": ".scenario.spec",
     "ScenarioSystem": ".scenario.system",
     "explicit_slice": ".model.slice",

@@ -28,7 +28,7 @@ from ..errors import InputError
 from ..io.files import as_written, old_spelling, read_text
 from ..ltlf.syntax import Formula, parse
 from ..model.conventions import MAX_LENGTH, MAX_LOOKAHEAD
-from ..scenario.reader import Reader
+from ..scenario.toml_checks import Reader
 from .closed_loop import POLICIES
 
 FORMAT = "proactive-logic/properties@1"

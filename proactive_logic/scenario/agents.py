@@ -12,7 +12,7 @@ from ..model.atoms import Pattern, parse_literal
 from ..model.conventions import MAX_LOOKAHEAD
 from ..model.system import Goal, Literal
 from .pddl import PddlModel
-from .reader import Reader
+from .toml_checks import Reader
 from .spec import SINGLE_HUMAN, Human
 
 if TYPE_CHECKING:

@@ -11,7 +11,7 @@ from ..io.explicit_json import read_explicit_system
 from ..io.files import exists, is_dir
 from ..model.system import DynamicSystem, ExplicitSystem, StateKey
 from ..io.resources import builtin_scenario, missing, resolve
-from .reading import read_scenario
+from .scenario_toml import read_scenario
 from .spec import Scenario
 from .system import ScenarioSystem
 

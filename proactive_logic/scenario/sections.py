@@ -18,7 +18,7 @@ from ..model.system import Atoms
 from ..vocabulary import Mode, RecognitionMethod, words
 from .pddl import PddlModel
 from .agents import read_agents, read_collaboration, read_eqm, read_human_steps, read_humans
-from .reader import Reader
+from .toml_checks import Reader
 from .spec import (
     placeholders,
     COMBINE_MODES, FORMAT, FUSE_MODES, Clock, Desirability, DesRule, FreeRunRule, ObservedRun, Scenario, SchemeSpec
