@@ -97,9 +97,7 @@ def decide(system: System, state: str, mode: str = Mode.INTEGRATED, lookahead: i
         if Mode(mode) is not Mode.EQM:
             raise InputError(got.source, "mode", f"mode {mode} needs a scenario directory (goals, PDDL); an explicit "
                                                  "system has eqm only")
-        evaluation = evaluate(got, state, K, engine)
-        return Decision(Mode.EQM, cast(Atoms, got.state(state)), evaluation.eq, evaluation.opportunities, evaluation.chosen,
-                        None, None, evaluation, K)
+        return Decision.of_eqm(evaluate(got, state, K, engine))
     states = tuple(cast(Atoms, got.state(name)) for name in (*history, state))  # a scenario's states: atom sets
     return pipeline_of(got, engine).decide(states[-1], mode, K, states)
 

@@ -93,9 +93,7 @@ def cmd_explain(args: argparse.Namespace) -> int:
         else:
             from ..pipeline.decision import Decision
 
-            evaluation = ReferenceEngine(loaded.system, conventions).evaluate(state, lookahead)
-            decision = Decision(mode, state, evaluation.eq, evaluation.opportunities, evaluation.chosen, None, None,
-                                evaluation, lookahead)
+            decision = Decision.of_eqm(ReferenceEngine(loaded.system, conventions).evaluate(state, lookahead))
             change = None
         explanation = explain(loaded.system, decision, conventions, change=change)
         intervals = None

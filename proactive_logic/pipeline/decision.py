@@ -83,6 +83,12 @@ class Decision:
     members: Mapping[str | None, tuple[str, ...]] = field(default_factory=dict)
     """Each party's humans (the one human of a single-human scenario: ``human``, or its name)."""
 
+    @classmethod
+    def of_eqm(cls, evaluation: Evaluation) -> "Decision":
+        """EqM alone, as a decision: an explicit system's (it has no humans, no HIRR)."""
+        return cls(Mode.EQM, evaluation.state, evaluation.eq, evaluation.opportunities, evaluation.chosen,
+                   None, None, evaluation, evaluation.lookahead)
+
     def proposal_for(self, o: Opportunity) -> Proposal | None:
         """The HIRR proposal a HIRR opportunity stands for."""
         return self.proposals.get(o.human) if o.source == Source.HIRR else None
