@@ -64,6 +64,9 @@ def test_a_mismatch_is_printed_and_exits_1(tmp_path, capsys, monkeypatch):
         def evaluate(self, state, horizon):
             return self.inner.evaluate(state, horizon)
 
+        def prepare(self, states, horizon):
+            pass
+
     monkeypatch.setattr(cli, "make_engine", lambda name, system, conventions=None, timeout=None: (
         OffByOne(system) if name == "broken" else real_make(name, system, conventions, timeout=timeout)))
     out = run_json(capsys, ["crosscheck", str(path), "--engines", "reference,broken", "--json"], code=1)

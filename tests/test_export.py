@@ -9,7 +9,7 @@ import pytest
 
 from conftest import HIKING, ROOT
 from proactive_logic.cli import main
-from proactive_logic.engines.protocol import make_engine, prepare
+from proactive_logic.engines.protocol import make_engine
 from proactive_logic.io.explicit_json import dumps_explicit_system, parse_explicit_system, read_explicit_system
 from proactive_logic.model.slice import (
     ExplicitSlice, SliceInfo, atoms_of_label, marked_slice, outside_slice, reachable_names, reachable_system,
@@ -67,8 +67,8 @@ def exports(tmp_path_factory):
 def _same_answers(loaded, exported, keys, names, engines, lookahead):
     for engine_name in engines:
         lazy, flat = make_engine(engine_name, loaded.system), make_engine(engine_name, exported)
-        prepare(lazy, keys, lookahead)
-        prepare(flat, [names[k] for k in keys], lookahead)
+        lazy.prepare(keys, lookahead)
+        flat.prepare([names[k] for k in keys], lookahead)
         for key in keys:
             a = {**evaluation_json(loaded.system, lazy.evaluate(key, lookahead), engine_name), "state": names[key]}
             b = evaluation_json(exported, flat.evaluate(names[key], lookahead), engine_name)

@@ -26,7 +26,6 @@ from ..report.recognition import recognition_lines
 from ..report.decisions import decision_table, reproduction_table, step_json
 from ..report.table import fill, render
 from ..scenario.loading import load, load_scenario
-from ..scenario.system import ScenarioSystem
 from ..verify.crosscheck import crosscheck, crosscheck_early
 from ..verify.reproduce import TABLES, reproduce
 from ..vocabulary import AspEncoding, EngineName, Mode, PictureFormat, count, words
@@ -279,12 +278,8 @@ def _facts(loaded, args: argparse.Namespace, lookahead: int) -> tuple[str, str]:
     else:
         if args.state:
             loaded.state(args.state)
-        if isinstance(system, ScenarioSystem):
-            assert loaded.scenario is not None
-            current = [args.state] if args.state else list(loaded.scenario.states)
-            system = system.named_slice(current, lookahead)
-        else:
-            current = [args.state] if args.state else list(system.states)
+        current = [args.state] if args.state else list(system.state_names())
+        system = system.named_slice(current, lookahead)
         facts = explicit_facts(system, current, d)  # scaled by the whole model's denominator, as the header says
         programs = ["asp/eqm.lp"]
     # user text in the comment lines is made one line, and the file name shell-quoted: never a clause

@@ -7,7 +7,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from ..engines.protocol import prepare
+
 from ..io.explicit_json import dumps_explicit_system
 from ..errors import ExitCode, InputError, one_line
 from ..io.files import check_writable
@@ -53,7 +53,7 @@ def cmd_opps(args: argparse.Namespace) -> int:
     inside_slice(loaded, states, lookahead, "--state" if not args.all_states else "--all-states", labels)
     with Progress(len(states) + 1, "opps") as progress:
         progress.working_on(f"preparing {count(len(states), 'state')} ({engine.name})")
-        prepare(engine, states, lookahead)
+        engine.prepare(states, lookahead)
         progress.advance()
         evaluations = []
         for s in Progress.each_of(progress, states, lambda s: f"evaluating {labels.get(s, system.label(s))}"):

@@ -175,7 +175,7 @@ class AspEngine:
         if encoding_name is AspEncoding.FACTORED:
             if not isinstance(system, ScenarioSystem):
                 raise SolverUnsupported("asp (factored)", "the factored encoding needs a scenario, not an explicit system")
-            if system.scenario.desirability.fuse is not None:
+            if system.fuses_des:
                 raise SolverUnsupported("asp (factored)", "the factored encoding does not encode a Des fused from several humans'")
         self.system = system
         self.conventions = conventions
@@ -189,7 +189,7 @@ class AspEngine:
     def _constants(self, lookahead: int) -> list[str]:
         d = self.denominator
         c = self.conventions
-        limit = d * d if (isinstance(self.system, ScenarioSystem) and self.system.scenario.desirability.combine == "product") else 2 * d
+        limit = d * d if self.system.des_combine == "product" else 2 * d
         if limit > CLINGO_MAX_INT:
             raise SolverUnsupported(self.name, f"the Des denominator {d} is too large for clingo's 32-bit integers")
 

@@ -27,10 +27,16 @@ from .reference import ReferenceEngine
 
 class Engine(Protocol):
     name: str
+    conventions: Conventions
+    timeout: float | None
+    """A solver's time limit in seconds (``None``: none; the engines without a solver have none)."""
 
     def pool(self, state: StateKey, lookahead: int) -> Iterable[Opportunity]: ...
 
     def evaluate(self, state: StateKey, lookahead: int) -> Evaluation: ...
+
+    def prepare(self, states: Iterable[StateKey], lookahead: int) -> None:
+        """Solve many states at once ahead of :meth:`evaluate` (a no-op where one state at a time is as fast)."""
 
 
 def _reference(system: DynamicSystem, conventions: Conventions, timeout: float | None) -> Engine:
@@ -92,7 +98,7 @@ def supports(name: EngineName, system: DynamicSystem) -> str | None:
     entry = ENGINES[EngineName(name)]
     if entry.scenarios_only and not isinstance(system, ScenarioSystem):
         return f"{entry.name} needs a scenario directory, not an explicit system"
-    if not entry.fused_des and isinstance(system, ScenarioSystem) and system.scenario.desirability.fuse is not None:
+    if not entry.fused_des and system.fuses_des:
         return f"{entry.name} does not encode a Des fused from several humans' (use asp, the explicit encoding)"
     return None
 
@@ -123,11 +129,4 @@ def engine_like(engine: Engine, system: DynamicSystem) -> Engine:
     name = EngineName(engine.name)
     if supports(name, system) is not None and name is EngineName.ASP_FACTORED:
         name = EngineName.ASP
-    return make_engine(name, system, getattr(engine, "conventions", DEFAULT), getattr(engine, "timeout", None))
-
-
-def prepare(engine: Engine, states: list, lookahead: int) -> None:
-    """Let an engine that solves many states at once do so."""
-    batch = getattr(engine, "prepare", None)
-    if batch is not None:
-        batch(states, lookahead)
+    return make_engine(name, system, engine.conventions, engine.timeout)

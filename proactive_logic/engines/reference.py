@@ -19,7 +19,7 @@ once.  Everything is a :class:`~fractions.Fraction`.
 from __future__ import annotations
 
 from fractions import Fraction
-from typing import Iterator
+from typing import Iterable, Iterator
 
 from ..errors import ModelError
 from ..exact import scale
@@ -37,6 +37,10 @@ class ReferenceEngine:
     """
 
     name = "reference"
+    timeout: float | None = None
+
+    def prepare(self, states: Iterable[StateKey], lookahead: int) -> None:
+        """Nothing to do ahead: every state is evaluated on its own."""
 
     def __init__(self, system: DynamicSystem, conventions: Conventions = DEFAULT) -> None:
         self.system = system

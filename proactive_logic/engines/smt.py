@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import time
 from fractions import Fraction
+from typing import Iterable
 
 import z3
 
@@ -38,6 +39,9 @@ class SmtEngine:
         self.conventions = conventions
         self.timeout = timeout
         self._cache: dict = {}
+
+    def prepare(self, states: Iterable[StateKey], lookahead: int) -> None:
+        """Nothing to do ahead: one query per state."""
 
     def script(self, state: StateKey, lookahead: int) -> tuple[str, list[tuple[int, str, int, str, str]]]:
         """The SMT-LIB script for EqM at ``state``, and the pool's (type, action, k, degree, benefit) constants."""

@@ -35,7 +35,7 @@ choice at once, the ranked rest when asked.
 from __future__ import annotations
 
 from fractions import Fraction
-from typing import Callable, Iterator, Sequence
+from typing import Callable, Iterable, Iterator, Sequence
 
 import numpy as np
 
@@ -67,6 +67,10 @@ class VectorEngine:
     """EqM on any :class:`DynamicSystem`, per state for all actions (see the module text)."""
 
     name = "vector"
+    timeout: float | None = None
+
+    def prepare(self, states: Iterable[StateKey], lookahead: int) -> None:
+        """Nothing to do ahead: every state is evaluated on its own."""
 
     def __init__(self, system: DynamicSystem, conventions: Conventions = DEFAULT) -> None:
         self.system = system

@@ -22,8 +22,7 @@ from ..progress import Progress
 from ..vocabulary import Checker, count, words
 from ..ltlf.syntax import Atom, Did, Formula, Intends, position
 from ..model.atoms import family
-from ..model.system import ExplicitSystem, StateKey
-from ..scenario.system import ScenarioSystem
+from ..model.system import StateKey
 from . import asp_check, explicit_check, lasso_check, product, storm_check
 from .closed_loop import ClosedLoop
 from .graph import LoopGraph, explore
@@ -190,18 +189,12 @@ def check_vocabulary(formula: Formula, loop: ClosedLoop, where: tuple[str | None
         return position(text, f.line, f.column)
 
     system = loop.system
-    actions = set(system.actions)
-    scenario = system.scenario if isinstance(system, ScenarioSystem) else None
-    if scenario is not None:
-        pddl = scenario.pddl
-        for name in scenario.robot_actions:
-            actions.update(g.name for g in pddl.ground(name))
-        for name in scenario.human_actions:
-            actions.update(f"tell({g.name})" for g in pddl.ground(name))
+    actions = system.did_names()
     families = {family(a) for a in actions}
+    human_goals = system.human_goals()
     for f in formula.subformulas():
         if isinstance(f, Atom):
-            problem = atom_problem(f.name, system)
+            problem = system.atom_problem(f.name)
             if problem:
                 raise InputError(file, place, f"{at(f)}: unknown atom {f.name!r}: {problem}")
         elif isinstance(f, Did):
@@ -210,35 +203,14 @@ def check_vocabulary(formula: Formula, loop: ClosedLoop, where: tuple[str | None
                 raise InputError(file, place, f"{at(f)}: did({f.action}): the robot has no action "
                                               f"{f.action!r} (expected one of {shown}, or one of their instances)")
         elif isinstance(f, Intends):
-            humans = {h.name: h for h in scenario.humans} if scenario is not None else {}
-            if f.human is not None and f.human not in humans:
-                known = f"the humans: {', '.join(humans)}" if humans else "this system has no humans"
+            if f.human is not None and f.human not in human_goals:
+                known = f"the humans: {', '.join(human_goals)}" if human_goals else "this system has no humans"
                 raise InputError(file, place, f"{at(f)}: {f}: unknown human {f.human!r} ({known})")
-            chosen = [humans[f.human]] if f.human is not None else list(humans.values())
-            goals = list(dict.fromkeys(g.name for h in chosen for g in h.goals))
+            chosen = [human_goals[f.human]] if f.human is not None else list(human_goals.values())
+            goals = list(dict.fromkeys(g for names in chosen for g in names))
             if f.goal not in goals:
                 expected = f"expected one of {', '.join(goals)}" if goals else "this system has no goals"
                 raise InputError(file, place, f"{at(f)}: {f}: unknown goal ({expected})")
-
-
-def atom_problem(atom: str, system) -> str | None:
-    if isinstance(system, ScenarioSystem):
-        scenario = system.scenario
-        clock = scenario.clock
-        name, _, rest = atom.partition("(")
-        if clock is not None and name == clock.atom:
-            arg = rest[:-1] if rest.endswith(")") else "?"
-            if not arg.lstrip("-").isdigit() or str(int(arg)) != arg or not clock.start <= int(arg) <= clock.end:
-                return f"the clock atom is {clock.atom}(t) with t in {clock.start}..{clock.end}"
-            return None
-        return scenario.pddl.check_atom(atom)
-    if isinstance(system, ExplicitSystem):
-        known = set().union(*(s.atoms for s in system.states.values()))
-        if atom not in known:
-            sample = ", ".join(sorted(known)[:8]) or "none"
-            return f"no state of the system has it (atoms: {sample}{', ...' if len(known) > 8 else ''})"
-        return None
-    return None
 
 
 def mentions_intention(formula: Formula) -> bool:

@@ -32,7 +32,7 @@ explicit system's their names (``str``)."""
 
 @runtime_checkable
 class DynamicSystem(Protocol[S]):
-    """What every engine needs of a system, generic in its state type ``S``
+    """What every engine and command needs of a system, generic in its state type ``S``
     (``DynamicSystem`` alone: any state type)."""
 
     @property
@@ -51,6 +51,56 @@ class DynamicSystem(Protocol[S]):
     def atoms(self, state: S) -> Atoms: ...
 
     def label(self, state: S) -> str: ...
+
+    # what the commands ask beyond EqM's needs: the words for the actions, the names a
+    # property may use, the humans.  A scenario answers from its rules and PDDL model,
+    # an explicit system from its listing.
+    def describe(self, action: ActionName) -> str:
+        """The action in words, without its timing ("clean the dishes")."""
+
+    def atom_problem(self, atom: Atom) -> str | None:
+        """``None`` when ``atom`` can hold in some state, else why it cannot."""
+
+    def did_names(self) -> frozenset[str]:
+        """The names ``did(...)`` may match: the schemes' ground names, and a
+        scenario's PDDL robot actions and ``tell(...)`` of the human's."""
+
+    def human_goals(self) -> Mapping[str, tuple[str, ...]]:
+        """Each human's goal names (an explicit system has no humans)."""
+
+    @property
+    def des_combine(self) -> str:
+        """How Des rules combine (``first``, ``min``, ``product``); ``given``: Des listed per state."""
+
+    @property
+    def fuses_des(self) -> bool:
+        """Des is fused from several humans' (a scenario's ``desirability.fuse``)."""
+
+    def state_names(self) -> tuple[StateName, ...]:
+        """The names ``--state`` accepts."""
+
+    def named_slice(self, roots: list[StateName] | None, lookahead: int) -> "ExplicitSystem":
+        """The explicit system EqM needs at the named ``roots`` (default: every named state)."""
+
+    def state_named(self, name: str) -> S:
+        """The state ``--state name`` means (:class:`ModelError` when there is none)."""
+
+    def name_of(self, state: S) -> StateName | None:
+        """The state's given name, ``None`` for a state the model does not name."""
+
+    @property
+    def initial_name(self) -> StateName | None:
+        """The state a command starts at unless told another (``None``: it must be told)."""
+
+    @property
+    def clock_atom(self) -> str | None:
+        """The predicate of the scenario's clock (``time``), hidden where states are compared."""
+
+    @property
+    def several_humans(self) -> bool: ...
+
+    def des_rules(self, state: S) -> tuple[str, ...]:
+        """The Des rules that decide ``state``'s value (none where Des is listed)."""
 
 
 @dataclass(frozen=True)
@@ -166,3 +216,55 @@ class ExplicitSystem:
         if name not in self.states:
             raise ModelError("state", f"unknown state {name!r}")
         return name
+
+    # the commands' members (DynamicSystem)
+    def describe(self, action: ActionName) -> str:
+        return action
+
+    def atom_problem(self, atom: Atom) -> str | None:
+        known = set().union(*(s.atoms for s in self.states.values()))
+        if atom in known:
+            return None
+        sample = ", ".join(sorted(known)[:8]) or "none"
+        return f"no state of the system has it (atoms: {sample}{', ...' if len(known) > 8 else ''})"
+
+    def did_names(self) -> frozenset[str]:
+        return frozenset(self.actions)
+
+    def human_goals(self) -> Mapping[str, tuple[str, ...]]:
+        return {}
+
+    @property
+    def des_combine(self) -> str:
+        return "given"
+
+    @property
+    def fuses_des(self) -> bool:
+        return False
+
+    def state_names(self) -> tuple[StateName, ...]:
+        return tuple(self.states)
+
+    def named_slice(self, roots: list[StateName] | None, lookahead: int) -> "ExplicitSystem":
+        """The system itself: a listing is already explicit (``roots`` checked)."""
+        for name in roots or ():
+            self.state_named(name)
+        return self
+
+    def name_of(self, state: StateName) -> StateName | None:
+        return state
+
+    @property
+    def initial_name(self) -> StateName | None:
+        return self.initial
+
+    @property
+    def clock_atom(self) -> str | None:
+        return None
+
+    @property
+    def several_humans(self) -> bool:
+        return False
+
+    def des_rules(self, state: StateName) -> tuple[str, ...]:
+        return ()

@@ -377,10 +377,8 @@ def _results(system, action, state) -> frozenset:
 
 def _match_state(system, atoms: frozenset, file: str, place: str):
     """A scenario state is its set of atoms; every atom must be one of the scenario's."""
-    from ..loop.check import atom_problem
-
     for a in sorted(atoms):
-        problem = atom_problem(a, system)
+        problem = system.atom_problem(a)
         if problem:
             raise InputError(file, place, f"unknown atom {a!r}: {problem}")
     return atoms

@@ -14,8 +14,6 @@ from ..exact import format_decimal
 from ..model.atoms import family
 from ..model.opportunity import Opportunity
 from ..model.system import DynamicSystem
-from ..scenario.spec import fill
-from ..scenario.system import ScenarioSystem
 from ..vocabulary import COLLECTIVE
 from .decision import Decision
 
@@ -33,13 +31,7 @@ def decision_activity(system: DynamicSystem, decision: Decision, o: Opportunity)
 
 def activity(system: DynamicSystem, o: Opportunity) -> str:
     """What the robot does, in words: "clean the dishes now", "warn ..., effect seen in 2 steps"."""
-    text = o.action
-    if isinstance(system, ScenarioSystem):
-        ground = system.scheme_of(o.action)
-        spec = next(s for s in system.scenario.schemes if s.name == ground.scheme)
-        params = [p.name for p in system.scenario.pddl.actions[spec.action].parameters]
-        values = {p: v.replace("_", " ") for p, v in zip(params, ground.pddl.args)}
-        text = fill(spec.describe, values)
+    text = system.describe(o.action)
     steps = f"{o.k} step" + ("s" if o.k != 1 else "")
     if o.kind == 0 or o.k == 0:
         return f"{text} now"

@@ -56,9 +56,9 @@ from ..errors import ModelError
 from ..hirr.recognition import Recognition
 from ..model.atoms import ground_text, split_atom
 from ..model.des_change import DesChange
-from ..model.system import ActionName, Atoms
+from ..model.system import ActionName, Atoms, ExplicitSystem
 from ..scenario.pddl import PddlModel
-from ..scenario.system import ScenarioSystem
+from ..scenario.system import ScenarioSystem, named_slice_of
 
 
 def help_action(intention: "Intention") -> ActionName:
@@ -254,4 +254,46 @@ class IntentionModel:
 
     def state_named(self, name: str) -> Atoms:
         return self.base.state_named(name)
+
+    # DynamicSystem: the scenario's, and the help actions by their names
+    def describe(self, action: ActionName) -> str:
+        return self.base.describe(action) if action in self.base.actions else action
+
+    def atom_problem(self, atom: str) -> str | None:
+        return self.base.atom_problem(atom)
+
+    def did_names(self) -> frozenset[str]:
+        return self.base.did_names() | frozenset(self._helps)
+
+    def human_goals(self) -> dict[str, tuple[str, ...]]:
+        return self.base.human_goals()
+
+    @property
+    def des_combine(self) -> str:
+        return self.base.des_combine
+
+    @property
+    def fuses_des(self) -> bool:
+        return self.base.fuses_des
+
+    def state_names(self) -> tuple[str, ...]:
+        return self.base.state_names()
+
+    @property
+    def initial_name(self) -> str | None:
+        return self.base.initial_name
+
+    @property
+    def clock_atom(self) -> str | None:
+        return self.base.clock_atom
+
+    @property
+    def several_humans(self) -> bool:
+        return self.base.several_humans
+
+    def des_rules(self, state: Atoms) -> tuple[str, ...]:
+        return self.base.des_rules(state)
+
+    def named_slice(self, roots: list[str] | None, lookahead: int) -> ExplicitSystem:
+        return named_slice_of(self, self.base.scenario, roots, lookahead)
 

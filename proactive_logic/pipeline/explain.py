@@ -162,7 +162,7 @@ def explain(system, decision: Decision, conventions: Conventions = DEFAULT, rule
             change=None) -> Explanation:
     """The decision's chosen opportunity and its runner-up (the best opportunity of
     another action, or of another human's HIRR), each with its derivation."""
-    rules_of = rules_of or getattr(system, "des_rules", None) or (lambda state: ())
+    rules_of = rules_of or system.des_rules
     base = Deriver(system, conventions, rules_of)
     early = None
     if decision.model is not None:

@@ -70,8 +70,7 @@ def _recognition_json(rec) -> dict | None:
 
 
 def _several(system: DynamicSystem) -> bool:
-    scenario = getattr(system, "scenario", None)
-    return scenario is not None and scenario.several_humans
+    return system.several_humans
 
 
 def intentions_json(decision: Decision, scenario) -> dict[str, dict | None]:

@@ -26,10 +26,8 @@ from ..loop.trace import TRACE_FORMAT
 def state_names(system: DynamicSystem, states) -> dict:
     """The names of ``states``: a named state's name, else ``u1, u2, ...``
     (:mod:`~proactive_logic.model.naming`; their atoms are in the JSON)."""
-    name_of = getattr(system, "name_of", None)
-    if name_of is None:
-        return {s: system.label(s) for s in states}
-    return name_unnamed(states, system.atoms, {s: name_of(s) for s in states if name_of(s) is not None})
+    given = {s: system.name_of(s) for s in states}
+    return name_unnamed(states, system.atoms, {s: n for s, n in given.items() if n is not None})
 
 
 CHECKER_WORDS = {"asp": "clingo", "explicit": "the explicit checker", "storm": "Storm"}
@@ -77,15 +75,14 @@ def counterexample_table(system: DynamicSystem, cx: Counterexample) -> str:
     reasons: dict[int, list[str]] = {}
     for r in cx.reasons:
         reasons.setdefault(r.position, []).append(r.text())
-    clock = getattr(getattr(system, "scenario", None), "clock", None)
-    hidden = (lambda a: family(a) == clock.atom) if clock is not None else (lambda a: False)
+    clock = system.clock_atom
+    hidden = (lambda a: family(a) == clock) if clock is not None else (lambda a: False)
 
     def diff(added, removed) -> list[str]:
         return [f"+{a}" for a in sorted(added) if not hidden(a)] + [f"-{a}" for a in sorted(removed) if not hidden(a)]
 
     names = state_names(system, [step.state for step in cx.steps])
-    name_of = getattr(system, "name_of", None)
-    unnamed = name_of is not None and any(name_of(step.state) is None for step in cx.steps)
+    unnamed = any(system.name_of(step.state) is None for step in cx.steps)
     dead_ends = False
     for step in cx.steps:
         turn = step.turn
@@ -138,7 +135,7 @@ def trace_json(system: DynamicSystem, v: Verdict, source: str, start: str) -> di
         steps.append({
             "step": step.position,
             "state": system.label(step.state),
-            "name": getattr(system, "name_of", lambda s: None)(step.state),
+            "name": system.name_of(step.state),
             "shown_as": shown[step.state],  # the name in check's table (u1, u2, ... for an unnamed state)
             "atoms": sorted(system.atoms(step.state)),
             "added": sorted(step.added),
@@ -154,7 +151,7 @@ def trace_json(system: DynamicSystem, v: Verdict, source: str, start: str) -> di
             "enacted": step.turn.enacted,
             "heeded": step.heeded,
             "outcome": system.label(step.outcome),
-            "outcome_name": getattr(system, "name_of", lambda s: None)(step.outcome),
+            "outcome_name": system.name_of(step.outcome),
             "outcome_atoms": sorted(system.atoms(step.outcome)),
         })
     return {

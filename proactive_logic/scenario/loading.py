@@ -29,13 +29,11 @@ class Loaded:
     def initial(self) -> str | None:
         """The name of the state commands start at unless told another: the scenario's
         initial state, or an explicit system's ``initial``."""
-        if self.scenario is not None:
-            return self.scenario.initial
-        return getattr(self.system, "initial", None)
+        return self.system.initial_name
 
     def state(self, name: str) -> StateKey:
         try:
-            return self.system.state_named(name)  # type: ignore[attr-defined]
+            return self.system.state_named(name)
         except ModelError as error:
             raise InputError.from_model(self.source, error) from None
 

@@ -34,7 +34,7 @@ from ..model.slice import explicit_slice
 from ..model.system import ActionName, Atoms, ExplicitSystem
 from .pddl import GroundAction
 from ..model.atoms import Condition
-from .spec import Scenario
+from .spec import Scenario, fill
 
 
 @dataclass(frozen=True)
@@ -312,9 +312,69 @@ class ScenarioSystem:
             raise ModelError("state", f"unknown state {name!r} (named states: {', '.join(self.scenario.states)})")
         return self.scenario.states[name]
 
+    # DynamicSystem -----------------------------------------------------------
+    def describe(self, action: ActionName) -> str:
+        """The scheme's ``describe`` text with the ground arguments filled in."""
+        ground = self.scheme_of(action)
+        spec = next(s for s in self.scenario.schemes if s.name == ground.scheme)
+        params = [p.name for p in self.scenario.pddl.actions[spec.action].parameters]
+        return fill(spec.describe, {p: v.replace("_", " ") for p, v in zip(params, ground.pddl.args)})
+
+    def atom_problem(self, atom: str) -> str | None:
+        """The clock atom's time must be in range; any other atom must be one of the PDDL model's."""
+        clock = self.scenario.clock
+        name, _, rest = atom.partition("(")
+        if clock is not None and name == clock.atom:
+            arg = rest[:-1] if rest.endswith(")") else "?"
+            if not arg.lstrip("-").isdigit() or str(int(arg)) != arg or not clock.start <= int(arg) <= clock.end:
+                return f"the clock atom is {clock.atom}(t) with t in {clock.start}..{clock.end}"
+            return None
+        return self.scenario.pddl.check_atom(atom)
+
+    def did_names(self) -> frozenset[str]:
+        pddl = self.scenario.pddl
+        names = set(self.actions)
+        for name in self.scenario.robot_actions:
+            names.update(g.name for g in pddl.ground(name))
+        for name in self.scenario.human_actions:
+            names.update(f"tell({g.name})" for g in pddl.ground(name))
+        return frozenset(names)
+
+    def human_goals(self) -> dict[str, tuple[str, ...]]:
+        return {h.name: tuple(dict.fromkeys(g.name for g in h.goals)) for h in self.scenario.humans}
+
+    @property
+    def des_combine(self) -> str:
+        return self.scenario.desirability.combine
+
+    @property
+    def fuses_des(self) -> bool:
+        return self.scenario.desirability.fuse is not None
+
+    def state_names(self) -> tuple[str, ...]:
+        return tuple(self.scenario.states)
+
+    @property
+    def initial_name(self) -> str | None:
+        return self.scenario.initial
+
+    @property
+    def clock_atom(self) -> str | None:
+        return self.scenario.clock.atom if self.scenario.clock is not None else None
+
+    @property
+    def several_humans(self) -> bool:
+        return self.scenario.several_humans
+
     def named_slice(self, roots: list[str] | None, lookahead: int) -> ExplicitSystem:
         """The slice EqM needs at the named states ``roots`` (default: every named
         state) with look-ahead ``lookahead``, its states named as the scenario names them."""
-        names = {atoms: name for name, atoms in self.scenario.states.items()}
-        chosen = [self.state_named(n) for n in (roots if roots is not None else self.scenario.states)]
-        return explicit_slice(self, chosen, lookahead, names)
+        return named_slice_of(self, self.scenario, roots, lookahead)
+
+
+def named_slice_of(system, scenario: Scenario, roots: list[str] | None, lookahead: int) -> ExplicitSystem:
+    """``system``'s slice at ``scenario``'s named states ``roots`` (default: all of them),
+    its states named as the scenario names them."""
+    names = {atoms: name for name, atoms in scenario.states.items()}
+    chosen = [system.state_named(n) for n in (roots if roots is not None else scenario.states)]
+    return explicit_slice(system, chosen, lookahead, names)

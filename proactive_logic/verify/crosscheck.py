@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from ..engines.protocol import Engine, prepare
+from ..engines.protocol import Engine
 from ..exact import format_degree
 from ..model.system import DynamicSystem
 
@@ -53,7 +53,7 @@ def crosscheck(system: DynamicSystem, engines: list[Engine], states: list, looka
     if progress is not None:
         progress.working_on("solving every state")
     for engine in engines:
-        prepare(engine, states, lookahead)
+        engine.prepare(states, lookahead)
     for state in states:
         if progress is not None:
             progress.working_on(system.label(state))
