@@ -9,6 +9,14 @@ exit 2 and the limit, before any work.
 """
 
 from .errors import ModelError
+from .vocabulary import PlannerName
+
+DEFAULT_PLANNER = PlannerName.IN_PROCESS
+"""``--planner``'s default (docs/planners.md)."""
+DEFAULT_TIMEOUT = 60.0
+"""``--planner-timeout``'s default: the seconds one plan query may take."""
+DEFAULT_DEADLINE = 60.0
+"""``recognize --deadline``'s default: the seconds a whole recognition may take."""
 
 MAX_PROVE_STATES = 8
 """``prove --bound``: a bounded query grows as the states squared times K (N = 8, K = 2

@@ -7,16 +7,13 @@ from fractions import Fraction
 
 from .. import __version__
 from ..model.conventions import MAX_LENGTH
-from ..pipeline.decision import MODES
 from ..vocabulary import AspEncoding, Checker, EngineName, Mode, PictureFormat, PolicyName, RecognitionMethod, words
-from . import check, commands, systems
 from .options import (
     EXIT_CODES_HELP, Parser, bounded, conventions_option, engine_and_json, engine_options, json_option, lookahead_option,
     planner_options, positive_at_most, rational, scenario_argument, seconds, set_option, solver_timeout_option, start_option,
-    subcommand, system_argument,
+    subcommand, system_argument, cluster_options, command,
 )
-from ..hirr.files import DEFAULT_DEADLINE
-from ..limits import MAX_CHECKS_LIMIT, MAX_EXPORT_LIMIT, MAX_PROVE_LOOKAHEAD, MAX_PROVE_STATES
+from ..limits import DEFAULT_DEADLINE, MAX_CHECKS_LIMIT, MAX_EXPORT_LIMIT, MAX_PROVE_LOOKAHEAD, MAX_PROVE_STATES
 
 bounded_states = positive_at_most(MAX_PROVE_STATES, "a query grows as the states squared times K")
 
@@ -46,20 +43,20 @@ def _opps(sub) -> None:
     which.add_argument("--all-states", action="store_true", help="every state (a scenario's named states)")
     lookahead_option(p)
     engine_and_json(p)
-    p.set_defaults(func=systems.cmd_opps)
+    p.set_defaults(func=command("systems", "cmd_opps"))
 
 
 def _run(sub) -> None:
     p = subcommand(sub, "run", "the pipeline at each state of an observed run (the paper's tables)",
                    "For each labelled state of an observed run: the opportunities inferred and the activity chosen.")
     scenario_argument(p)
-    p.add_argument("--mode", choices=MODES, help="which proactive system to run (default: the paper's three, hirr, eqm and integrated; early is early integration, docs/early-integration.md)")
+    p.add_argument("--mode", choices=tuple(Mode), help="which proactive system to run (default: the paper's three, hirr, eqm and integrated; early is early integration, docs/early-integration.md)")
     p.add_argument("--run", metavar="LABEL", help="which observed run (default: the mode's run, else the first)")
     lookahead_option(p)
     set_option(p)
     engine_and_json(p)
     planner_options(p)
-    p.set_defaults(func=commands.cmd_run)
+    p.set_defaults(func=command("commands", "cmd_run"))
 
 
 def _recognize(sub) -> None:
@@ -88,7 +85,7 @@ def _recognize(sub) -> None:
     p.add_argument("--priors", metavar="FILE", help="with cost-difference: '<probability> <goal>' per line (default: uniform)")
     json_option(p)
     planner_options(p)
-    p.set_defaults(func=commands.cmd_recognize)
+    p.set_defaults(func=command("commands", "cmd_recognize"))
 
 
 def _reproduce(sub) -> None:
@@ -97,7 +94,7 @@ def _reproduce(sub) -> None:
     scenario_argument(p)
     engine_and_json(p)
     planner_options(p)
-    p.set_defaults(func=commands.cmd_reproduce)
+    p.set_defaults(func=command("commands", "cmd_reproduce"))
 
 
 def _crosscheck(sub) -> None:
@@ -116,7 +113,7 @@ def _crosscheck(sub) -> None:
     solver_timeout_option(p)
     planner_options(p)
     json_option(p)
-    p.set_defaults(func=commands.cmd_crosscheck)
+    p.set_defaults(func=command("commands", "cmd_crosscheck"))
 
 
 def _check(sub) -> None:
@@ -157,7 +154,7 @@ def _check(sub) -> None:
     solver_timeout_option(p)
     json_option(p)
     planner_options(p)
-    p.set_defaults(func=check.cmd_check)
+    p.set_defaults(func=command("check", "cmd_check"))
 
 
 def _graph(sub) -> None:
@@ -174,7 +171,7 @@ def _graph(sub) -> None:
     lookahead_option(p)
     engine_options(p, argparse.SUPPRESS, show_encoding=False)
     planner_options(p)
-    p.set_defaults(func=commands.cmd_graph)
+    p.set_defaults(func=command("commands", "cmd_graph"))
 
 
 def _export_facts(sub) -> None:
@@ -187,7 +184,7 @@ def _export_facts(sub) -> None:
                         "for factored.lp + eqm.lp, one state (--state)")
     p.add_argument("--state", metavar="S", help="the state to evaluate (default: all; required for factored)")
     lookahead_option(p)
-    p.set_defaults(func=commands.cmd_export_facts)
+    p.set_defaults(func=command("commands", "cmd_export_facts"))
 
 
 def _prove(sub) -> None:
@@ -216,12 +213,11 @@ def _prove(sub) -> None:
     p.add_argument("--sweep", action="store_true",
                    help="prove the bounded theorems as cells on Dask, one per theorem, with the same outcomes "
                         "(--workers or --scheduler imply it; docs/sweep.md)")
-    from .sweep import cluster_options
 
     cluster_options(p)
     solver_timeout_option(p)
     json_option(p)
-    p.set_defaults(func=commands.cmd_prove)
+    p.set_defaults(func=command("commands", "cmd_prove"))
 
 
 def _export(sub) -> None:
@@ -253,7 +249,7 @@ def _export(sub) -> None:
                    help="with --loop: the loop to H steps (default: every state it reaches, cycles and all)")
     p.add_argument("--max-states", type=positive_at_most(MAX_EXPORT_LIMIT, "about 10 KB of memory a state"), metavar="N",
                    help=f"refuse a whole system of more than N states (default: {MAX_EXPORT_STATES:,})")
-    p.set_defaults(func=systems.cmd_export)
+    p.set_defaults(func=command("systems", "cmd_export"))
 
 
 def _explain(sub) -> None:
@@ -263,7 +259,7 @@ def _explain(sub) -> None:
                    "and the Des rules that give it its Des; for HIRR the plan and the Des change.")
     system_argument(p)
     p.add_argument("--state", metavar="S", help="the state (default: the scenario's initial state)")
-    p.add_argument("--mode", choices=MODES, help="the proactive system (default: integrated for a scenario, eqm "
+    p.add_argument("--mode", choices=tuple(Mode), help="the proactive system (default: integrated for a scenario, eqm "
                                                   "for an explicit system)")
     p.add_argument("--sensitivity", action="store_true",
                    help="also, for each Des rule that can matter, the effect e and K: the exact interval of values "
@@ -273,11 +269,10 @@ def _explain(sub) -> None:
     conventions_option(p)
     planner_options(p)
     json_option(p)
-    p.set_defaults(func=commands.cmd_explain)
+    p.set_defaults(func=command("commands", "cmd_explain"))
 
 
 def _synthesize(sub) -> None:
-    from . import synthesize
 
     p = subcommand(sub, "synthesize", "values of Des rules (and e) for which a property holds on every trace",
                    "Counterexample-guided: z3 proposes values in the ranges, the closed loop is checked with them, "
@@ -305,7 +300,7 @@ def _synthesize(sub) -> None:
     solver_timeout_option(p)
     planner_options(p)
     json_option(p)
-    p.set_defaults(func=synthesize.cmd_synthesize)
+    p.set_defaults(func=command("synthesize", "cmd_synthesize"))
 
 
 def _scenarios(sub) -> None:
@@ -314,11 +309,10 @@ def _scenarios(sub) -> None:
                    "scenario, a system or a file, a built-in example's name works too (hiking, "
                    "breakfast/domain.pddl) unless a file or directory of that name exists here.")
     json_option(p)
-    p.set_defaults(func=commands.cmd_scenarios)
+    p.set_defaults(func=command("commands", "cmd_scenarios"))
 
 
 def _sweep(sub) -> None:
-    from . import sweep
 
     p = subcommand(sub, "sweep", "run or check for every cell of a parameter grid, on Dask, with a heat-map",
                    "For every combination of the --grid values (Des rules by name, HIRR's effect e, the look-ahead "
@@ -339,11 +333,11 @@ def _sweep(sub) -> None:
                                                 "else the one state whose choice is swept")
     p.add_argument("--checker", choices=tuple(Checker),
                    help="with --property: asp, explicit or storm (default: as check's)")
-    sweep.cluster_options(p)
+    cluster_options(p)
     p.add_argument("-o", "--output", metavar="FILE", help="write the table as FILE.csv or FILE.json "
                                                          "(default: print a text table)")
     p.add_argument("--picture", metavar="FILE", help="draw the heat-map as FILE.svg or FILE.png (one or two parameters)")
     solver_timeout_option(p)
     planner_options(p)
     json_option(p)
-    p.set_defaults(func=sweep.cmd_sweep)
+    p.set_defaults(func=command("sweep", "cmd_sweep"))

@@ -18,7 +18,7 @@ from fractions import Fraction
 
 from ..errors import EXIT_MEANINGS, ExitCode
 from ..exact import parse_fraction
-from ..hirr.planner import DEFAULT_PLANNER, DEFAULT_TIMEOUT
+from ..limits import DEFAULT_PLANNER, DEFAULT_TIMEOUT, MAX_WORKERS
 from ..model.conventions import MAX_LOOKAHEAD, NAMED as CONVENTIONS
 from ..report.table import terminal_width
 from ..vocabulary import CLI_ENGINES, AspEncoding
@@ -238,3 +238,24 @@ def engine_and_json(p: argparse.ArgumentParser) -> None:
     conventions_option(p)
     solver_timeout_option(p)
     json_option(p)
+
+
+def cluster_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--workers", type=positive_at_most(MAX_WORKERS, "each a process of its own"), metavar="N",
+                   help="worker processes of the embedded Dask cluster (default: this machine's cores, at most "
+                        "one per cell)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run on an existing Dask cluster, e.g. tcp://10.0.0.5:8786 (its workers need "
+                        "proactive-logic and the scenario at the same path); default: an embedded LocalCluster")
+
+
+def command(module: str, name: str):
+    """``set_defaults(func=...)``: the command ``name`` of ``proactive_logic.cli.<module>``,
+    imported when it runs (parsing, ``--help`` and ``--version`` import no command's module)."""
+
+    def run(args: argparse.Namespace) -> int:
+        import importlib
+
+        return getattr(importlib.import_module(f"{__package__}.{module}"), name)(args)
+    run.__qualname__ = run.__name__ = name
+    return run

@@ -28,19 +28,9 @@ from ..scenario.loading import load_scenario
 from ..scenario.values import shown_value
 from ..vocabulary import PolicyName, count
 from .common import incomplete, print_json
-from ..limits import MAX_WORKERS
 from .options import positive_at_most
 
 TABLES = ("csv", "json")
-
-
-def cluster_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--workers", type=positive_at_most(MAX_WORKERS, "each a process of its own"), metavar="N",
-                   help="worker processes of the embedded Dask cluster (default: this machine's cores, at most "
-                        "one per cell)")
-    p.add_argument("--scheduler", metavar="ADDRESS",
-                   help="run on an existing Dask cluster, e.g. tcp://10.0.0.5:8786 (its workers need "
-                        "proactive-logic and the scenario at the same path); default: an embedded LocalCluster")
 
 
 def _table_format(path: str) -> str:

@@ -38,6 +38,7 @@ from .anytime import Deadline
 from .heuristic_recognition import heuristic_recognition
 from .posterior import cost_difference_recognition
 from .recognition import recognize
+from ..limits import DEFAULT_DEADLINE  # noqa: F401 (its home is limits.py)
 
 _TOKEN = re.compile(r"\(|\)|[^\s()]+")
 _COMMAS = re.compile(r"\)\s*,\s*\(")
@@ -193,8 +194,6 @@ def read_priors(path: str | Path, goals: tuple[Goal, ...]) -> dict[str, Fraction
     return {g: p / total for g, p in priors.items()}
 
 
-DEFAULT_DEADLINE = 60.0
-"""``recognize --deadline``'s default: the seconds a whole recognition may take."""
 
 
 def recognize_files(domain: str, problem: str, goals_file: str, observations: str | None,

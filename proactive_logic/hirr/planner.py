@@ -50,11 +50,10 @@ from .atom_text import parse_atom
 from .grounded import GroundTask, PlanAnswer, UngroundedAtom, ground_task
 from .relevance import Targets
 from .search import optimal_plan
+from ..limits import DEFAULT_PLANNER, DEFAULT_TIMEOUT  # noqa: F401 (their home is limits.py)
 
 IN_PROCESS = PlannerName.IN_PROCESS
 FAST_DOWNWARD = PlannerName.FAST_DOWNWARD
-DEFAULT_PLANNER = IN_PROCESS
-DEFAULT_TIMEOUT = 60.0
 NODE_BUDGET = 2_000_000
 """States the in-process search may expand for one query before it hands the
 query to Fast Downward (about 10-20 s of Python on the reference machine)."""
