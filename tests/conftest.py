@@ -43,7 +43,11 @@ def hiking_pipeline(hiking):
 
 
 SLOW_FIRST = ("test_proofs.py::test_each_theorem_at_the_full_bound", "test_concurrency.py", "test_engines.py::test_",
-              "test_check.py::test_both_checkers", "test_engine.py::test_engine_equals", "test_planning.py::test_in_process")
+              "test_check.py::test_both_checkers", "test_engine.py::test_engine_equals", "test_planning.py::test_in_process",
+              # the default profile's longest (--durations): started first, so that the two workers end together
+              "test_notebook.py", "test_newcomer.py::test_the_readme_examples", "test_sweep.py::test_two_workers",
+              "test_sweep.py::test_prove_sweep", "test_hostile.py::test_a_signal_ends", "test_unbounded.py::test_every",
+              "test_recheck.py::test_the_stored", "test_recheck.py::test_an_edited", "test_api.py::test_the_api_recipes")
 
 
 LONG = (
@@ -72,6 +76,18 @@ LONG = (
     # no line wider than the terminal: 80 columns by default, 100 and 120 as well in the long profile
     "tests/test_newcomer.py::test_no_line_is_wider_than_the_terminal[100-",
     "tests/test_newcomer.py::test_no_line_is_wider_than_the_terminal[120-",
+    # the whole of hiking's 59,905 states written (5 s): a slice or a small system by default
+    "tests/test_contracts.py::test_a_closed_pipe_is_one_line_and_exit_2",
+    "tests/test_cli.py::test_every_help_example_runs[proactive export hiking -o hiking.json]",
+    # a cluster of two workers: test_sweep.py::test_two_workers_give_the_table_of_one_and_of_run by default
+    "tests/test_cli.py::test_every_help_example_runs[proactive sweep hiking --grid dirty_dishes=0..1/2/2 --grid K=1..2 --workers 2]",
+    # each policy and each example is in another case of the default profile
+    "tests/test_synthesis.py::test_the_region_matches_check_on_every_example[errand-F intends(shopping)",
+    "tests/test_cyclic_differential.py::test_explicit_asp_and_storm_agree[none-bounded]",
+    # each cost model and each of the two readers in another case of the default profile
+    "tests/test_planning.py::test_in_process_costs_equal_fast_downward_on_random_domains[mixed-False]",
+    "tests/test_planning.py::test_in_process_costs_equal_fast_downward_on_random_domains[unit-True]",
+    "tests/test_planning.py::test_in_process_costs_equal_fast_downward_on_random_domains[none-True]",
 )
 """The long profile's own tests (node id prefixes), measured with ``--durations``: each
 takes long and covers what a faster test covers on smaller inputs; they run with

@@ -96,6 +96,15 @@ def test_a_file_size_limit_is_not_exit_0_with_truncated_json(tmp_path):
         json.loads(out.read_text())          # what reached the file is not taken for the answer
 
 
+def test_a_pipe_closed_before_the_first_write_is_one_line_and_exit_2():
+    process = subprocess.Popen([sys.executable, "-m", "proactive_logic", "export", "medication", "-o", "-"],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process.stdout.close()                   # long before the command has started: its first write finds no reader
+    err = process.stderr.read()
+    assert process.wait(timeout=300) == 2
+    assert err == "proactive: standard output: cannot write: Broken pipe (its reader closed it) (nothing more was written)\n"
+
+
 def test_a_closed_pipe_is_one_line_and_exit_2():
     process = subprocess.Popen([sys.executable, "-m", "proactive_logic", "export", "hiking", "-o", "-"],  # 29 MB
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

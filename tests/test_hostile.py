@@ -165,11 +165,12 @@ def test_an_output_never_replaces_an_input_or_another_output(capsys, hiking_copy
 def test_a_symlink_output_writes_its_target_and_a_fifo_is_refused(capsys, tmp_path):
     target, link = tmp_path / "real.json", tmp_path / "link.json"
     link.symlink_to(target)
-    assert run(capsys, ["export", HIKING, "-o", link])[0] == 0
+    assert run(capsys, ["export", HIKING, "--slice", "--state", "s1.0", "-o", link])[0] == 0
     assert link.is_symlink() and target.is_file()
     if hasattr(os, "mkfifo"):
         os.mkfifo(tmp_path / "fifo")
-        assert "not a regular file" in one_line_error(capsys, ["export", HIKING, "-o", tmp_path / "fifo"])
+        assert "not a regular file" in one_line_error(capsys, ["export", HIKING, "--slice", "--state", "s1.0",
+                                                               "-o", tmp_path / "fifo"])
     assert not list(tmp_path.glob(".*.tmp"))
 
 

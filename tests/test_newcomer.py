@@ -175,7 +175,7 @@ def test_builtin_examples_by_name_and_a_path_wins(tmp_path, monkeypatch, capsys)
             "breakfast-together"} <= set(names)
     assert names["breakfast"]["kind"] != "scenario" and names["hiking"]["kind"] == "scenario"
     for argv in (["opps", "medication", "--state", "breakfast"], ["crosscheck", "hiking-sun-clouds", "--engines",
-                 "reference,vector"], ["export", "hiking", "-o", "h.json"], ["export-facts", "hiking", "-o", "h.lp"],
+                 "reference,vector"], ["export", "hiking", "--slice", "--state", "s0", "-o", "h.json"], ["export-facts", "hiking", "-o", "h.lp"],
                  ["graph", "medication", "-o", "m.dot"], ["check", "medication", "--all", "--policy", "none"]):
         assert main(argv) == 0, argv
     capsys.readouterr()
@@ -195,6 +195,7 @@ def test_the_readme_examples_run_outside_the_clone(tmp_path):
     # inline examples: a command with arguments and no placeholder (FILE, [--run LABEL], ...)
     commands += [c for c in re.findall(r"`(proactive [^`]+)`", readme)
                  if len(c.split()) >= 4 and not re.search(r"[\[A-Z]{2,}|\.\.\.|…", c)]
+    commands = list(dict.fromkeys(commands))   # a command shown twice is run once
     assert len(commands) >= 5, commands
     # prove reads no file (the whole bounded sweep takes a minute); where it writes: test_prove_writes_...
     for command in [c for c in commands if not c.startswith("proactive prove ")]:
@@ -222,7 +223,7 @@ def test_a_scenario_runs_before_it_has_goals_states_or_runs(tmp_path, capsys, mo
     monkeypatch.setenv("COLUMNS", "250")
     assert main(["opps", "."]) == 0
     assert "init " in capsys.readouterr().out  # the problem's initial state, named init
-    assert main(["export", ".", "-o", "x.json"]) == 0
+    assert main(["export", ".", "--slice", "--state", "init", "-o", "x.json"]) == 0
     assert main(["run", "."]) == 2
     assert "no observed runs: add [[runs]]" in capsys.readouterr().err
     (tmp_path / "scenario.toml").write_text(kept.replace('problem = "problem.pddl"', 'problem = "nope.pddl"'))
