@@ -43,6 +43,7 @@ _WHERE = {
     "Pipeline": ".pipeline.decision", "Decision": ".pipeline.decision",
     "Mode": ".vocabulary", "PolicyName": ".vocabulary", "EngineName": ".vocabulary", "Checker": ".vocabulary",
     "RecognitionMethod": ".vocabulary", "Verdict": ".loop.check", "Explanation": ".pipeline.explain",
+    "ProofRun": ".sweeps.proofs",
 }
 
 __all__ = list(_WHERE)

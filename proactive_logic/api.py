@@ -36,8 +36,9 @@ from .pipeline.explain import Explanation
 from .pipeline.explain import explain as explain_decision
 from .pipeline.sensitivity import Interval
 from .scenario.loading import Loaded, load
+from .sweeps.proofs import ProofRun, Scope, prove_theorems, theorems
 from .verify.crosscheck import Report
-from .verify.crosscheck import crosscheck as crosscheck_engines
+from .verify.crosscheck import crosscheck_loaded
 from .model.system import Atoms
 from .scenario.system import ScenarioSystem
 from .vocabulary import EngineName, Mode, PolicyName, RecognitionMethod
@@ -142,15 +143,13 @@ def check(system: System, property: str, policy: str, start: str | None = None, 
     return check_loop(loop, got.state(name), formula, length, checker, timeout)
 
 
-def crosscheck(system: System, engines: Sequence[str] | None = None, lookahead: int | None = None) -> Report:
+def crosscheck(system: System, engines: Sequence[str] | None = None, lookahead: int | None = None,
+               mode: str | None = None) -> Report:
     """Every Opp_i(a, s, k), Eq and the choice at every named state, by each engine
-    (default: every engine that takes the system), compared (``proactive crosscheck``)."""
-    from .engines.protocol import crosscheck_engines as default_engines
-
+    (default: every engine that takes the system), compared (``proactive crosscheck``);
+    ``mode="early"``: on each state's intention-aware system."""
     got = loaded(system)
-    names = list(engines) if engines is not None else default_engines(got.system)
-    return crosscheck_engines(got.system, [make_engine(n, got.system) for n in names], got.all_states(),
-                              _lookahead(got, lookahead))
+    return crosscheck_loaded(got, engines, _lookahead(got, lookahead), Mode(mode) == Mode.EARLY if mode else False)
 
 
 @dataclass(frozen=True)
@@ -193,20 +192,14 @@ def sweep(scenario: str | Path, grid: Sequence[str], state: str | None = None, p
     grid of parameter values (``proactive sweep``), e.g. ``grid=["dirty_dishes=0..1/2",
     "K=1..2"]``, on an embedded Dask cluster of ``workers`` processes: a
     :class:`~.sweeps.cells.Sweep`, its ``to_json()`` the command's JSON."""
-    import os
-
-    from .sweeps.cells import Question, axes_of, default_policy, run_states, sweep as sweep_cells
-    from .vocabulary import PolicyName
+    from .sweeps.cells import axes_of, question_of, sweep as sweep_cells
 
     got = loaded(scenario)
     if got.scenario is None:
         raise InputError(got.source, "sweep", "a sweep varies a scenario's parameters: give a scenario directory")
-    chosen = PolicyName(policy) if policy else default_policy(got)
-    start = state if property is None else (state or got.scenario.initial)
-    q = Question(str(Path(got.scenario.file).resolve()), chosen, property, start, length, token=os.urandom(6).hex())
-    if property is None:
-        run_states(got, q)  # the run or the state exists: refused here, before a cluster starts
-    return sweep_cells(got, q, axes_of(got, list(grid)), workers)
+    axes = axes_of(got, list(grid))
+    q = question_of(got, str(Path(got.scenario.file).resolve()), policy, property, state, length)
+    return sweep_cells(got, q, axes, workers)
 
 
 def synthesize(scenario: System, property: str, policy: str, vary: Sequence[str],
@@ -291,26 +284,13 @@ def interval_text(interval: Interval) -> str:
     return interval_line(interval)
 
 
-def prove(theorem: str | None = None, bound: int = 3, lookahead: int = 2, out: str | Path | None = None) -> list:
-    """The catalogue's theorems (or the one named) for every system of ``bound`` states and
-    K up to ``lookahead`` (``proactive prove``): a :class:`~.verify.prover.Proof` for each
-    theorem proved, a :class:`~.verify.prover.Refuted` (with its countermodel) for each
-    refuted; queries and countermodels are written to ``out`` (default: a temporary
-    directory, removed on return)."""
-    import tempfile
-
-    from .verify.catalogue import CATALOGUE
-    from .verify.prover import Refuted, prove as prove_one
-
-    chosen = [t for t in CATALOGUE if theorem is None or t.name == theorem]
-    if not chosen:
-        raise InputError(None, "theorem", f"no theorem {theorem!r} in the catalogue")
-    with tempfile.TemporaryDirectory(prefix="proactive-prove-") as here:
-        where = Path(out) if out is not None else Path(here)
-        results: list = []
-        for t in chosen:
-            try:
-                results.append(prove_one(t, bound, lookahead, where))
-            except Refuted as refuted:
-                results.append(refuted)
-        return results
+def prove(theorem: str | None = None, bound: int = 3, lookahead: int = 2, scope: Scope = "bounded",
+          out: str | Path | None = None) -> ProofRun:
+    """The catalogue's theorems of ``scope`` (``bounded``, ``unbounded`` or ``all``; only the
+    one named, if given), the bounded ones for every system of ``bound`` states and K up to
+    ``lookahead`` (``proactive prove``): a record per theorem (its outcome, the solvers'
+    answers, the countermodel's file for a refuted one).  Queries and countermodels are
+    written to ``out``; without it to a directory of its own, removed if nothing was written
+    (``ProofRun.output_dir`` names it otherwise)."""
+    unbounded, bounded = theorems(scope, theorem)
+    return prove_theorems(unbounded, bounded, bound, lookahead, None if out is None else Path(out))

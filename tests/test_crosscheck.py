@@ -11,7 +11,7 @@ import pytest
 from proactive_logic.io.resources import encoding
 
 from conftest import HIKING, ROOT
-from proactive_logic.cli import commands as cli
+from proactive_logic.engines import protocol
 from proactive_logic.engines.asp import AspEngine
 from proactive_logic.cli import main
 from proactive_logic.model.opportunity import Opportunity
@@ -46,7 +46,7 @@ def test_explicit_file_default_engines(tmp_path, capsys):
 def test_a_mismatch_is_printed_and_exits_1(tmp_path, capsys, monkeypatch):
     path = tmp_path / "s.json"
     path.write_text(SMALL)
-    real_make = cli.make_engine
+    real_make = protocol.make_engine
 
     class OffByOne:
         """The reference engine with one value changed, to see the report of a mismatch."""
@@ -67,7 +67,7 @@ def test_a_mismatch_is_printed_and_exits_1(tmp_path, capsys, monkeypatch):
         def prepare(self, states, horizon):
             pass
 
-    monkeypatch.setattr(cli, "make_engine", lambda name, system, conventions=None, timeout=None: (
+    monkeypatch.setattr(protocol, "make_engine", lambda name, system, conventions=None, timeout=None: (
         OffByOne(system) if name == "broken" else real_make(name, system, conventions, timeout=timeout)))
     out = run_json(capsys, ["crosscheck", str(path), "--engines", "reference,broken", "--json"], code=1)
     (m,) = out["mismatches"]

@@ -6,13 +6,11 @@ from __future__ import annotations
 
 import argparse
 import shlex
-import shutil
 import sys
-import tempfile
 import time
 from pathlib import Path
 
-from ..engines.protocol import crosscheck_engines, make_engine, supports
+from ..engines.protocol import supports
 from ..errors import ExitCode, InputError, one_line
 from ..hirr.files import recognize_files
 from ..limits import check_sensitivity_lookahead
@@ -26,10 +24,10 @@ from ..report.recognition import recognition_lines
 from ..report.decisions import decision_table, reproduction_table, step_json
 from ..report.table import fill, render
 from ..scenario.loading import load, load_scenario
-from ..verify.crosscheck import crosscheck, crosscheck_early
+from ..verify.crosscheck import crosscheck_loaded
 from ..verify.reproduce import TABLES, reproduce
 from ..vocabulary import AspEncoding, EngineName, Mode, PictureFormat, count, words
-from .common import answer, hint_path, incomplete, inside_slice, slice_states, shown, conventions_of, with_settings, lookahead_of, pipeline_of, print_json, start_of, write_output
+from .common import answer, hint_path, incomplete, shown, conventions_of, with_settings, lookahead_of, pipeline_of, print_json, start_of, write_output
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -74,7 +72,7 @@ def cmd_explain(args: argparse.Namespace) -> int:
     lookahead = lookahead_of(loaded, args)
     state_name = start_of(loaded, args)
     state = loaded.state(state_name)
-    inside_slice(loaded, [state], lookahead, "--state")
+    loaded.inside_slice([state], lookahead, "--state")
     conventions = conventions_of(args)
     mode = Mode(args.mode) if args.mode else (Mode.INTEGRATED if loaded.scenario is not None else Mode.EQM)
     if loaded.scenario is None and mode is not Mode.EQM:
@@ -154,34 +152,10 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
 def cmd_crosscheck(args: argparse.Namespace) -> int:
     loaded = load(args.system)
     lookahead = lookahead_of(loaded, args)
-    if args.engines:
-        names = [n.strip() for n in args.engines.split(",")]
-    else:
-        names = crosscheck_engines(loaded.system)
-    for n in names:
-        refused = supports(EngineName(n), loaded.system) if n in tuple(EngineName) else None
-        if refused is not None:
-            raise InputError(None, "--engines", refused)
-    states = slice_states(loaded) or loaded.all_states()
-    inside_slice(loaded, states, lookahead, "-K")
     early = args.mode == Mode.EARLY
-    if early:
-        if loaded.scenario is None:
-            raise InputError(loaded.source, "--mode", "the early mode needs a scenario directory (goals, PDDL)")
-        if loaded.scenario.recognition.reads_history:
-            raise InputError(loaded.source, "--mode", "the early crosscheck recognises at each state alone; [hirr] "
-                                                      f"method = {loaded.scenario.recognition} reads the human's "
-                                                      "actions off an observed run (use shortest-plan)")
-        # Sigma_I is derived from the scenario: the factored encoding, which reads its rules, becomes the explicit one
-        names = list(dict.fromkeys(EngineName.ASP if n == EngineName.ASP_FACTORED else n for n in names))
-        with Progress(len(states), "crosscheck") as progress:
-            pipeline = Pipeline(loaded.scenario, loaded.system, None, args.planner, args.planner_timeout)
-            report = crosscheck_early(pipeline, names, states, lookahead, conventions_of(args),
-                                      args.solver_timeout, progress)
-    else:
-        engines = [make_engine(n, loaded.system, conventions_of(args), timeout=args.solver_timeout) for n in names]
-        with Progress(len(states), "crosscheck") as progress:
-            report = crosscheck(loaded.system, engines, states, lookahead, progress)
+    names = [n.strip() for n in args.engines.split(",")] if args.engines else None
+    report = crosscheck_loaded(loaded, names, lookahead, early, conventions_of(args), args.solver_timeout,
+                               args.planner, args.planner_timeout, progress=True)
 
     def text() -> list[str]:
         where = (f"mode early (each state's intention-aware system, K {'following the plan' if loaded.scenario.plan_lookahead else lookahead})"
@@ -293,10 +267,7 @@ def _facts(loaded, args: argparse.Namespace, lookahead: int) -> tuple[str, str]:
 
 def cmd_prove(args: argparse.Namespace) -> int:
     from ..report.proofs import proof_table, recheck_table
-    from ..verify.catalogue import CATALOGUE
-    from ..verify.unbounded_catalogue import UNBOUNDED
-    from ..verify.unbounded_prover import UnboundedRecord, run_unbounded, store
-    from .sweep import bounded_records
+    from ..sweeps.proofs import prove_theorems, theorems
 
     if args.recheck:
         from ..verify.recheck import recheck
@@ -306,50 +277,26 @@ def cmd_prove(args: argparse.Namespace) -> int:
         return answer(args, {"recheck": args.recheck, "queries": [r.to_json() for r in rows], "all_reproduced": ok},
                       lambda: [recheck_table(rows), f"{count(len(rows), 'query', 'queries')}, {'all reproduced' if ok else 'NOT ALL REPRODUCED'}"],
                       ok)
-    unbounded = UNBOUNDED if args.scope in ("unbounded", "all") else []
-    bounded = CATALOGUE if args.scope in ("bounded", "all") else []
-    if args.theorem:
-        unbounded = [t for t in unbounded if t.name == args.theorem]
-        bounded = [t for t in bounded if t.name == args.theorem]
-        if not unbounded and not bounded:
-            raise InputError(None, "--theorem", f"unknown theorem {args.theorem!r} in scope {args.scope} "
-                                                "(see proactive prove --list)")
+    unbounded, bounded = theorems(args.scope, args.theorem)
     if args.list:
-        for t in unbounded:
-            print(fill(f"{t.name}: {t.statement} [unbounded; {t.conventions.name}; expected {t.expected}]"))
-        for t in bounded:
-            print(fill(f"{t.name}: {t.statement} [bounded; {t.conventions.name}; expected {t.expected}]"))
+        for scope, chosen in (("unbounded", unbounded), ("bounded", bounded)):
+            for t in chosen:
+                print(fill(f"{t.name}: {t.statement} [{scope}; {t.conventions.name}; expected {t.expected}]"))
         return ExitCode.OK
     if args.output_dir is not None:
         output_directory(args.output_dir, create=False)
-        out = Path(args.output_dir)
-    else:  # never the working directory unasked: a directory of its own, named in the answer (removed if unused)
-        out = Path(tempfile.mkdtemp(prefix="proactive-prove-"))
-    records: list = []
-    try:
-        with Progress(len(unbounded) + len(bounded), "prove") as progress:
-            for u in unbounded:
-                progress.working_on(f"{u.name} (unbounded)")
-                records.append(run_unbounded(u, out, args.solver_timeout))
-                progress.advance()
-            records.extend(bounded_records(bounded, args, out, progress))  # one by one, or on Dask (--sweep)
-        if unbounded:
-            store(out, [r for r in records if isinstance(r, UnboundedRecord)])
-    except BaseException:  # an error or a signal: the answer names no directory, so none is left behind
-        if args.output_dir is None:
-            shutil.rmtree(out, ignore_errors=True)
-        raise
-    if args.output_dir is None and not any(out.iterdir()):
-        out.rmdir()
-    written = str(out) if out.exists() else None
-    ok = all(r.as_expected for r in records)
-    return answer(args, {"scopes": [s for s, ran in (("unbounded", unbounded), ("bounded", bounded)) if ran],
-                         "output_dir": written,
+    run = prove_theorems(unbounded, bounded, args.bound, args.lookahead,
+                         Path(args.output_dir) if args.output_dir is not None else None, args.solver_timeout,
+                         args.sweep, args.workers, args.scheduler, progress=True)
+    written = None if run.output_dir is None else str(run.output_dir)
+    ok = run.all_as_expected
+    return answer(args, {"scopes": list(run.scopes), "output_dir": written,
                          "bound": args.bound, "lookahead": args.lookahead, "horizon": args.lookahead,
-                         "theorems": [r.to_json() for r in records], "all_as_expected": ok},
-                  lambda: [proof_table(records, written), *([fill(f"queries and answers of the unbounded proofs: "
-                                                                   f"{out / 'unbounded'}")] if unbounded else []),
-                           f"{count(len(records), 'theorem')}, {'all as expected' if ok else 'NOT ALL AS EXPECTED'}"],
+                         "theorems": [r.to_json() for r in run.records], "all_as_expected": ok},
+                  lambda: [proof_table(list(run.records), written),
+                           *([fill(f"queries and answers of the unbounded proofs: {written}/unbounded")]
+                             if unbounded and written else []),
+                           f"{count(len(run.records), 'theorem')}, {'all as expected' if ok else 'NOT ALL AS EXPECTED'}"],
                   ok)
 
 

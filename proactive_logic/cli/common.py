@@ -16,7 +16,6 @@ from ..errors import ExitCode, InputError, one_line
 from ..io.files import write_atomically
 from ..io.resources import resolve
 from ..model.conventions import NAMED as CONVENTIONS
-from ..model.slice import ExplicitSlice, numbered, outside_slice
 from ..model.conventions import Conventions
 from ..pipeline.decision import Pipeline
 from ..scenario.loading import Loaded
@@ -42,31 +41,6 @@ def with_settings(loaded: Loaded, args: argparse.Namespace) -> Loaded:
     if getattr(args, "lookahead", None) is not None and any(p.name == LOOKAHEAD for p in values):
         raise InputError(loaded.source, "--set", "K is set twice (--set K=... and -K)")
     return Loaded(loaded.source, ScenarioSystem(scenario), scenario.lookahead, scenario)
-
-
-def slice_states(loaded: Loaded) -> list:
-    """The states a slice (``proactive export --slice``) was made for; empty for a whole system."""
-    system = loaded.system
-    return list(system.slice.states) if isinstance(system, ExplicitSlice) else []
-
-
-def inside_slice(loaded: Loaded, states, lookahead: int, where: str, labels: dict | None = None) -> None:
-    """On a slice, every state asked about must be answerable from what it lists
-    (:func:`~proactive_logic.model.slice.outside_slice`); else one line that says so."""
-    system = loaded.system
-    if not isinstance(system, ExplicitSlice):
-        return
-    own = set(slice_states(loaded))
-    for s in states:
-        if outside_slice(system, s, lookahead):
-            shown_as = (labels or {}).get(s, system.label(s))
-            # the slice numbers u1, u2, ... within itself: the scenario knows such a state by its atoms
-            again = shown_as if s in own or not numbered(shown_as) else \
-                "{" + ", ".join(sorted(system.atoms(s))) + "}"
-            raise InputError(loaded.source, where,
-                             f"{shown_as} lies outside the exported slice (EqM there at K = {lookahead} reads states "
-                             f"whose free-run or actions the slice left out; export the whole system without --slice, "
-                             f"or a slice at this state with --slice --state {shlex.quote(again)})")
 
 
 def conventions_of(args: argparse.Namespace) -> Conventions:

@@ -11,24 +11,19 @@ import argparse
 import csv
 import io
 import json
-import os
 import sys
 from pathlib import Path
 
 from ..errors import ExitCode, InputError, one_line
 from ..io.files import check_writable, distinct_outputs, write_atomically
 from ..io.resources import DEFAULT_SCENARIO, resolve
-from ..loop.check import check_vocabulary, mentions_intention
-from ..loop.closed_loop import Policy, loop_of
-from ..sweeps.cells import Question, Sweep, axes_of, cells_of, default_policy, label, run_states, sweep
-from ..ltlf.syntax import parse
+from ..sweeps.cells import Sweep, axes_of, cells_of, label, question_of, sweep
 from ..progress import Progress
 from ..report.table import fill, render
 from ..scenario.loading import load_scenario
 from ..scenario.values import shown_value
-from ..vocabulary import PolicyName, count
+from ..vocabulary import count
 from .common import incomplete, print_json
-from .options import positive_at_most
 
 TABLES = ("csv", "json")
 
@@ -47,15 +42,6 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     scenario = loaded.scenario
     assert scenario is not None
     axes = axes_of(loaded, args.grid)
-    policy = PolicyName(args.policy) if args.policy else default_policy(loaded)
-    if args.property is None:
-        for option, value in (("--length", args.length), ("--checker", args.checker)):
-            if value is not None:
-                raise InputError(None, option, "works with --property (a check of the closed loop)")
-        if policy is PolicyName.NONE:
-            raise InputError(None, "--policy", "policy none never acts: give --property to sweep its loop's verdicts")
-    elif args.run is not None:
-        raise InputError(None, "--run", "a run's choices are swept without --property; a check starts at --state")
     outputs = [o for o in (args.output, args.picture) if o is not None]
     if args.output is not None:
         _table_format(args.output)
@@ -65,23 +51,10 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     for output in outputs:
         check_writable(output)
     distinct_outputs(outputs)
-    start = args.state
-    if args.property is not None:
-        formula = parse(args.property)
-        check_vocabulary(formula, loop_of(loaded, Policy(policy, loaded.lookahead), None, None,
-                                          mentions_intention(formula)), (None, "--property"), args.property)
-        start = args.state or scenario.initial
-        if start is None:
-            raise InputError(loaded.source, "--state", "give the start state with --state (this scenario has no "
-                                                       "initial state)")
-        loaded.state(start)
     given = args.scenario if args.scenario is not None else DEFAULT_SCENARIO
     opened = given if resolve(given) != Path(given) else str(Path(scenario.file).resolve())  # a built-in by name
-    q = Question(opened, policy, args.property, start, args.length,
-                 args.checker, args.run, args.planner, args.planner_timeout, args.solver_timeout,
-                 os.urandom(6).hex())
-    if args.property is None:
-        run_states(loaded, q)
+    q = question_of(loaded, opened, args.policy, args.property, args.state, args.length, args.checker, args.run,
+                    args.planner, args.planner_timeout, args.solver_timeout)
     total = len(cells_of(axes))
     failed = [0]
     with Progress(total, "sweep") as progress:
@@ -165,24 +138,3 @@ def text_table(answer: Sweep) -> str:
 
 
 # -- prove --sweep ---------------------------------------------------------------------------
-def bounded_records(bounded: list, args: argparse.Namespace, out: Path, progress: Progress) -> list:
-    """The bounded theorems' records, in the catalogue's order: one by one in this
-    process, or with ``--sweep`` (or ``--workers``, ``--scheduler``) one Dask task
-    per theorem (the same records)."""
-    from ..verify.prover import run_theorem
-
-    if not (args.sweep or args.workers is not None or args.scheduler is not None):
-        records = []
-        for t in bounded:
-            progress.working_on(t.name)
-            records.append(run_theorem(t, args.bound, args.lookahead, out, args.solver_timeout))
-            progress.advance()
-        return records
-    from ..sweeps.cluster import run_cells
-    from ..sweeps.proofs import prove_cell, record_of
-
-    progress.working_on(f"{count(len(bounded), 'theorem')} on Dask")
-    ran = run_cells(prove_cell, [(t.name, args.bound, args.lookahead, str(out), args.solver_timeout) for t in bounded],
-                    args.workers, args.scheduler, lambda i, _: progress.advance(note=f"{bounded[i].name} done"))
-    return [record_of(t, r) for t, r in zip(bounded, ran.results)]
-

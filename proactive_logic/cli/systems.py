@@ -18,7 +18,7 @@ from ..report.table import fill
 from ..scenario.loading import load, load_scenario
 from ..scenario.system import ScenarioSystem
 from ..vocabulary import count
-from .common import engine_of, inside_slice, lookahead_of, shown, start_of, write_output
+from .common import engine_of, lookahead_of, shown, start_of, write_output
 
 
 def cmd_opps(args: argparse.Namespace) -> int:
@@ -50,7 +50,7 @@ def cmd_opps(args: argparse.Namespace) -> int:
                 raise
             states = [found[0]]
             labels[found[0]] = found[1]
-    inside_slice(loaded, states, lookahead, "--state" if not args.all_states else "--all-states", labels)
+    loaded.inside_slice(states, lookahead, "--state" if not args.all_states else "--all-states", labels)
     with Progress(len(states) + 1, "opps") as progress:
         progress.working_on(f"preparing {count(len(states), 'state')} ({engine.name})")
         engine.prepare(states, lookahead)

@@ -3,13 +3,15 @@ file, a scenario directory, or a scenario's ``scenario.toml``."""
 
 from __future__ import annotations
 
+import shlex
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InputError, ModelError
 from ..io.explicit_json import read_explicit_system
 from ..io.files import exists, is_dir
-from ..model.system import DynamicSystem, ExplicitSystem, StateKey
+from ..model.slice import ExplicitSlice, numbered, outside_slice
+from ..model.system import DynamicSystem, StateKey
 from ..io.resources import builtin_scenario, missing, resolve
 from .scenario_toml import read_scenario
 from .spec import Scenario
@@ -38,9 +40,30 @@ class Loaded:
             raise InputError.from_model(self.source, error) from None
 
     def all_states(self) -> list[StateKey]:
-        if isinstance(self.system, ExplicitSystem):
-            return list(self.system.states)
-        return [self.system.state_named(n) for n in self.scenario.states]  # type: ignore[union-attr]
+        """Every named state (an explicit system's every state)."""
+        return [self.system.state_named(n) for n in self.system.state_names()]
+
+    def slice_states(self) -> list[StateKey]:
+        """The states a slice (``proactive export --slice``) was made for; empty for a whole system."""
+        return list(self.system.slice.states) if isinstance(self.system, ExplicitSlice) else []
+
+    def inside_slice(self, states, lookahead: int, where: str, labels: dict | None = None) -> None:
+        """On a slice, every state asked about must be answerable from what it lists
+        (:func:`~proactive_logic.model.slice.outside_slice`); else one line that says so."""
+        system = self.system
+        if not isinstance(system, ExplicitSlice):
+            return
+        own = set(self.slice_states())
+        for s in states:
+            if outside_slice(system, s, lookahead):
+                shown_as = (labels or {}).get(s, system.label(s))
+                # the slice numbers u1, u2, ... within itself: the scenario knows such a state by its atoms
+                again = shown_as if s in own or not numbered(shown_as) else \
+                    "{" + ", ".join(sorted(system.atoms(s))) + "}"
+                raise InputError(self.source, where,
+                                 f"{shown_as} lies outside the exported slice (EqM there at K = {lookahead} reads "
+                                 f"states whose free-run or actions the slice left out; export the whole system "
+                                 f"without --slice, or a slice at this state with --slice --state {shlex.quote(again)})")
 
 
 def load(path: str | Path) -> Loaded:

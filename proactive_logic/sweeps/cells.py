@@ -77,6 +77,41 @@ class Question:
     token: str = ""              # which sweep: a worker's cache serves one sweep's cells
 
 
+def question_of(loaded: Loaded, opened: str, policy: str | None = None, property: str | None = None,
+                state: str | None = None, length: int | None = None, checker: str | None = None,
+                run: str | None = None, planner: str | None = None, planner_timeout: float | None = None,
+                solver_timeout: float | None = None) -> Question:
+    """What every cell of a sweep of ``loaded`` asks (opened by the workers as ``opened``),
+    checked before a cluster starts: a property's names and start state, a run or a state
+    that exists, options that go together."""
+    import os
+
+    chosen = PolicyName(policy) if policy else default_policy(loaded)
+    start = state
+    if property is None:
+        for option, value in (("--length", length), ("--checker", checker)):
+            if value is not None:
+                raise InputError(None, option, "works with --property (a check of the closed loop)")
+        if chosen is PolicyName.NONE:
+            raise InputError(None, "--policy", "policy none never acts: give --property to sweep its loop's verdicts")
+    else:
+        if run is not None:
+            raise InputError(None, "--run", "a run's choices are swept without --property; a check starts at --state")
+        formula = parse(property)
+        check_vocabulary(formula, loop_of(loaded, Policy(chosen, loaded.lookahead), None, None,
+                                          mentions_intention(formula)), (None, "--property"), property)
+        start = state or loaded.initial
+        if start is None:
+            raise InputError(loaded.source, "--state", "give the start state with --state (this scenario has no "
+                                                       "initial state)")
+        loaded.state(start)
+    q = Question(opened, chosen, property, start, length, Checker(checker) if checker else None, run, planner,
+                 planner_timeout, solver_timeout, os.urandom(6).hex())
+    if property is None:
+        run_states(loaded, q)   # the run or the state exists
+    return q
+
+
 @dataclass
 class Sweep:
     """A sweep's answer: every cell in order, with its outcome or its error."""

@@ -9,9 +9,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from typing import Sequence
+
 from ..engines.protocol import Engine
+from ..errors import InputError
 from ..exact import format_degree
+from ..limits import DEFAULT_PLANNER, DEFAULT_TIMEOUT
+from ..model.conventions import DEFAULT, Conventions
 from ..model.system import DynamicSystem
+from ..scenario.loading import Loaded
+from ..scenario.system import ScenarioSystem
+from ..vocabulary import EngineName
 
 
 @dataclass(frozen=True)
@@ -107,3 +115,41 @@ def _compare(report: Report, engines: list[Engine], state, label: str, lookahead
     chosen = [_chosen_text(ev) for ev in evaluations]
     if any(c != chosen[0] for c in chosen):
         report.mismatches.append(Mismatch(label, None, "chosen", None, dict(zip(report.engines, chosen))))
+
+
+def crosscheck_loaded(loaded: Loaded, names: Sequence[str] | None = None, lookahead: int | None = None,
+                      early: bool = False, conventions: Conventions = DEFAULT, solver_timeout: float | None = None,
+                      planner: str = DEFAULT_PLANNER, planner_timeout: float = DEFAULT_TIMEOUT,
+                      progress: bool = False) -> Report:
+    """``proactive crosscheck`` on a loaded system: the engines ``names`` (default: every
+    engine of the table that takes the system) at every named state (a slice's own
+    states), at ``lookahead`` (default: the system's); ``early``: on each state's
+    intention-aware system.  What cannot be cross-checked is refused before any work."""
+    from ..engines.protocol import crosscheck_engines, make_engine, supports
+    from ..pipeline.decision import Pipeline
+    from ..progress import Progress
+
+    system = loaded.system
+    lookahead = loaded.lookahead if lookahead is None else lookahead
+    names = list(names) if names is not None else list(crosscheck_engines(system))
+    for n in names:
+        refused = supports(EngineName(n), system) if n in tuple(EngineName) else None
+        if refused is not None:
+            raise InputError(None, "--engines", refused)
+    states = loaded.slice_states() or loaded.all_states()
+    loaded.inside_slice(states, lookahead, "-K")
+    with Progress(len(states), "crosscheck", enabled_here=progress) as shown:
+        if not early:
+            engines = [make_engine(n, system, conventions, timeout=solver_timeout) for n in names]
+            return crosscheck(system, engines, states, lookahead, shown)
+        scenario = loaded.scenario
+        if scenario is None or not isinstance(system, ScenarioSystem):
+            raise InputError(loaded.source, "--mode", "the early mode needs a scenario directory (goals, PDDL)")
+        if scenario.recognition.reads_history:
+            raise InputError(loaded.source, "--mode", "the early crosscheck recognises at each state alone; [hirr] "
+                                                      f"method = {scenario.recognition} reads the human's "
+                                                      "actions off an observed run (use shortest-plan)")
+        # Sigma_I is derived from the scenario: the factored encoding, which reads its rules, becomes the explicit one
+        names = list(dict.fromkeys(EngineName.ASP if n == EngineName.ASP_FACTORED else n for n in names))
+        pipeline = Pipeline(scenario, system, None, planner, planner_timeout)
+        return crosscheck_early(pipeline, names, states, lookahead, conventions, solver_timeout, shown)
