@@ -45,6 +45,17 @@ def engine_name(engine: str, encoding: str = AspEncoding.EXPLICIT) -> EngineName
 CLI_ENGINES = (EngineName.REFERENCE, EngineName.VECTOR, EngineName.ASP, EngineName.SMT)
 """The spellings ``--engine`` takes (the factored encoding is ``--asp-encoding``)."""
 
+ENGINE_DOES: dict[EngineName, str] = {
+    EngineName.REFERENCE: "the definitions, exact, memoised (the reference)",
+    EngineName.VECTOR: "the same definitions per state for all actions at once (numpy)",
+    EngineName.ASP: "clingo on the explicit encoding (encodings/asp/)",
+    EngineName.ASP_FACTORED: "clingo on the factored encoding, which reads a scenario's rules",
+    EngineName.SMT: "z3 on exact reals (SMT-LIB)",
+}
+"""What each engine is, one line: ``--help`` and the registry
+(:data:`proactive_logic.engines.protocol.ENGINES`) read it here, where the parser
+can without importing an engine."""
+
 
 class Mode(StrEnum):
     """The paper's three proactive systems (section 4) and early integration
@@ -102,9 +113,24 @@ class RecognitionMethod(StrEnum):
 class Checker(StrEnum):
     """The closed-loop property checkers (``check --checker``)."""
 
-    ASP = "asp"              # clingo: encodings/asp/loop.lp (bounded, acyclic), lasso.lp (cycles); shortest answers
-    EXPLICIT = "explicit"    # Python: progression (bounded, acyclic), the automaton product (cycles)
-    STORM = "storm"          # Storm through stormpy: the loop as an MDP, Pmin of the LTL translation; verdicts only
+    ASP = "asp"
+    EXPLICIT = "explicit"
+    STORM = "storm"
+
+
+CHECKER_DOES: dict[Checker, str] = {
+    Checker.ASP: "clingo, encodings/asp/loop.lp (bounded, acyclic) and lasso.lp (cycles); shortest counterexamples",
+    Checker.EXPLICIT: "Python, progression (bounded, acyclic) and the formula's automaton in product (cycles)",
+    Checker.STORM: "Storm through stormpy (pip install 'proactive-logic[storm]'), the loop as an MDP and LTL "
+                   "by its own automata; its verdict, the explicit checker's counterexample",
+}
+"""What each checker is, one line: ``--help`` and the registry
+(:data:`proactive_logic.loop.check.CHECKERS`) read it here."""
+
+
+def described(names: dict[str, str]) -> str:
+    """``name: what it does; ...`` for a ``--help`` text."""
+    return "; ".join(f"{n}: {does}" for n, does in names.items())
 
 
 class PictureFormat(StrEnum):

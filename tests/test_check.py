@@ -24,6 +24,7 @@ from proactive_logic.loop.replay import ReplayFailure, replay
 from proactive_logic.loop.trace import Trace, TraceStep
 from proactive_logic.model.system import ExplicitState, ExplicitSystem
 from strategies import explicit_systems
+from registry import TRACING_CHECKERS  # noqa: E402
 
 
 def all_traces(loop: ClosedLoop, start, horizon: int):
@@ -64,7 +65,7 @@ def test_both_checkers_agree_with_brute_force(case):
     violated = [t for t in traces if not holds(formula, [loop.observation(s.state) for s in t.steps])]
     graph = explore(loop, start, horizon)
     assert graph.traces() == len(traces)
-    for checker in ("asp", "explicit"):
+    for checker in TRACING_CHECKERS:
         verdict = check(loop, start, formula, horizon, checker)
         assert verdict.holds == (not violated), checker
         if violated:  # check() has replayed it; the ASP one is a shortest one
@@ -194,7 +195,7 @@ def test_checkers_agree_on_hiking(hiking_loops_session, formula, policy, horizon
     hiking, get = hiking_loops_session
     loop = get(policy, 2, True)
     start = hiking.state("s0")
-    verdicts = [check(loop, start, formula, horizon, c) for c in ("asp", "explicit")]
+    verdicts = [check(loop, start, formula, horizon, c) for c in TRACING_CHECKERS]
     assert verdicts[0].holds == verdicts[1].holds
     assert verdicts[0].traces == verdicts[1].traces
 
@@ -325,7 +326,7 @@ def test_ignorable_is_decided_per_turn_in_both_checkers():
     loop._turns["b"] = Turn("b", None, "gather(x)", frozenset({"gb"}), False, Fraction(1), None, "hirr gather")
     loop.fresh = lambda: loop  # the replay decides with these same turns
     f = parse("F done")  # done holds in no decision state: every trace violates it
-    for checker in ("asp", "explicit"):
+    for checker in TRACING_CHECKERS:
         verdict = check(loop, "a", f, None, checker)  # replayed: a trace the loop cannot take would raise
         assert [s.outcome for s in verdict.counterexample.steps][1] == "gb"
 
@@ -407,6 +408,6 @@ def test_deep_alternations_agree():
                      {"s0": ["s1", "s2"], "s1": ["s0"], "s2": ["s0"]}, {})
     loop = ClosedLoop(system, Policy("none", 0))
     f = parse("G F " * 16 + "p")
-    verdicts = [check(loop, "s0", f, 12, checker) for checker in ("asp", "explicit")]
+    verdicts = [check(loop, "s0", f, 12, checker) for checker in TRACING_CHECKERS]
     assert not verdicts[0].holds and not verdicts[1].holds
     assert verdicts[0].counterexample.reasons

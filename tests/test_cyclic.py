@@ -16,10 +16,10 @@ from proactive_logic.loop.replay import ReplayFailure, replay
 from proactive_logic.loop.trace import Trace, TraceStep
 from proactive_logic.ltlf.syntax import parse
 from proactive_logic.scenario.loading import load
+from registry import ALL_CHECKERS  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 RING = ROOT / "tests" / "data" / "ring.json"
-CHECKERS = ["explicit", "asp", "storm"]
 
 
 def check_json(capsys, *argv) -> dict:
@@ -34,7 +34,7 @@ def ring(capsys, formula: str, *extra) -> dict:
 
 
 # -- the ring of the issue ------------------------------------------------------------------------
-@pytest.mark.parametrize("checker", CHECKERS)
+@pytest.mark.parametrize("checker", ALL_CHECKERS)
 def test_the_ring_is_decided_without_a_bound(capsys, checker):
     doc = ring(capsys, "G !alarm", "--checker", checker)
     cx = doc["counterexample"]
@@ -125,7 +125,7 @@ def test_a_rule_at_the_end_of_a_clock_that_does_not_wrap_is_refused(tmp_path, ca
     assert "unless the clock wraps" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("checker", CHECKERS)
+@pytest.mark.parametrize("checker", ALL_CHECKERS)
 def test_the_daily_properties_are_as_expected_with_every_checker(capsys, checker):
     assert main(["check", "medication-daily", "--all", "--checker", checker]) == 0, capsys.readouterr().out
 

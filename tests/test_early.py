@@ -22,6 +22,7 @@ from proactive_logic.pipeline.early import Intention, IntentionModel, help_actio
 from proactive_logic.scenario.loading import load
 from proactive_logic.verify.crosscheck import crosscheck_early
 from proactive_logic.vocabulary import Source
+from registry import TRACING_CHECKERS, EVERY_ENGINE  # noqa: E402
 
 EXAMPLES = ROOT / "examples"
 SCENARIOS = ("hiking", "hiking-sun-clouds", "hiking-dirty-dishes", "errand", "medication")
@@ -152,7 +153,7 @@ def test_the_look_ahead_follows_the_plan_at_most_the_bound(pipelines, tmp_path):
 @pytest.mark.parametrize("name", SCENARIOS)
 def test_every_engine_gives_the_same_early_pool(pipelines, name):
     loaded, pipeline = pipelines[name]
-    report = crosscheck_early(pipeline, ["reference", "vector", "asp", "smt"], loaded.all_states(),
+    report = crosscheck_early(pipeline, list(EVERY_ENGINE), loaded.all_states(),
                               loaded.scenario.lookahead, pipeline.engine.conventions, None)
     assert report.states == len(loaded.scenario.states) and report.quantities > 0
     assert report.mismatches == []
@@ -238,7 +239,7 @@ def test_the_errand_choices(pipelines, state_name):
 
 # -- where the modes differ: the properties files, both checkers -------------------------------------------
 @pytest.mark.parametrize("name", SCENARIOS[:4])
-@pytest.mark.parametrize("checker", ["asp", "explicit"])
+@pytest.mark.parametrize("checker", TRACING_CHECKERS)
 def test_the_properties_hold_or_fail_as_expected_in_every_mode(capsys, name, checker):
     assert main(["check", str(EXAMPLES / name), "--all", "--checker", checker, "--json"]) == 0
     checks = json.loads(capsys.readouterr().out)["checks"]

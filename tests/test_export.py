@@ -17,6 +17,7 @@ from proactive_logic.model.slice import (
 from proactive_logic.model.system import ExplicitSystem
 from proactive_logic.report.decisions import evaluation_json
 from proactive_logic.scenario.loading import load
+from registry import EVERY_ENGINE  # noqa: E402
 
 MEDICATION = ROOT / "examples" / "medication"
 ISSUE_ATOMS = "{current_weather(clouds), gathered(backpack), gathered(compass), gathered(water_bottle), time(3), warned(user)}"
@@ -87,7 +88,7 @@ def test_the_whole_medication_system_answers_as_the_scenario_at_every_state(expo
             results = loaded.system.results(action, key)
             assert exported.results(action, name) == (None if results is None else {names[t] for t in results})
     keys = list(names)
-    _same_answers(loaded, exported, keys, names, ["reference", "vector", "asp", "smt"], loaded.lookahead)
+    _same_answers(loaded, exported, keys, names, list(EVERY_ENGINE), loaded.lookahead)
 
 
 def test_the_whole_hiking_system_answers_as_the_scenario(exports):
@@ -108,7 +109,7 @@ def test_opps_json_on_the_export_is_the_scenarios(exports, capsys, name):
     directory = HIKING if name == "hiking" else MEDICATION
     # medication: every state; hiking: a named state no run reaches, u136 and the issue's state by its atoms
     states = sorted(read_explicit_system(exports[name]).states) if name == "medication" else ["s2.0'", "u136", ISSUE_ATOMS]
-    engines = ["reference", "vector", "asp", "smt"]
+    engines = list(EVERY_ENGINE)
     for i, state in enumerate(states):
         engine = engines[i % len(engines)] if name == "medication" else engines[i + 1]
         a = run_json(capsys, ["opps", str(directory), "--state", state, "--engine", engine, "--json"])

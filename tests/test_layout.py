@@ -143,3 +143,23 @@ def test_one_registry_each_for_engines_and_checkers():
     assert list(ENGINES) == list(vocabulary.EngineName) and all(e.does for e in ENGINES.values())
     assert list(CHECKERS) == list(vocabulary.Checker) and all(c.does for c in CHECKERS.values())
     assert set(vocabulary.PlanStatus) == {"solved", "fulfilled", "unsolvable", "budget"}
+
+
+@pytest.mark.parametrize("command, option, table", [
+    ("check", "--checker", "CHECKERS"), ("synthesize", "--checker", "CHECKERS"), ("sweep", "--checker", "CHECKERS"),
+    ("opps", "--engine", "ENGINES"), ("run", "--engine", "ENGINES"), ("check", "--engine", "ENGINES"),
+])
+def test_help_says_what_each_registered_engine_and_checker_does(command, option, table, monkeypatch, capsys):
+    """``--help`` is read from the registries: a new entry is described where it can be chosen."""
+    from proactive_logic.cli import main
+    from proactive_logic.engines.protocol import ENGINES
+    from proactive_logic.loop.check import CHECKERS
+
+    monkeypatch.setenv("COLUMNS", "4000")  # no wrapping: each entry's line is found whole
+    assert main([command, "--help"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    entries = {"CHECKERS": CHECKERS, "ENGINES": {n: e for n, e in ENGINES.items() if n in vocabulary.CLI_ENGINES}}[table]
+    choices = _choices(command, option)
+    assert set(choices) == set(entries)
+    for name, entry in entries.items():
+        assert f"{name}: {entry.does}" in text, (command, name)

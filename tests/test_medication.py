@@ -13,6 +13,7 @@ from proactive_logic.loop.check import check
 from proactive_logic.loop.closed_loop import Policy, loop_of
 from proactive_logic.loop.properties import read_properties
 from proactive_logic.engines.reference import ReferenceEngine
+from registry import TRACING_CHECKERS  # noqa: E402
 
 MEDICATION = ROOT / "examples" / "medication"
 
@@ -52,7 +53,7 @@ def test_every_expected_outcome_of_the_medication_properties(medication):
         for e in prop.expectations:
             loop = loop_of(medication, Policy(e.policy, medication.lookahead if e.lookahead is None else e.lookahead))
             start = medication.state(e.start or "breakfast")
-            for checker in ("asp", "explicit"):
+            for checker in TRACING_CHECKERS:
                 assert check(loop, start, prop.formula, e.length, checker).word == e.outcome, (prop.name, e, checker)
 
 

@@ -22,6 +22,7 @@ from proactive_logic.pipeline.decision import Pipeline
 from proactive_logic.scenario.loading import load
 from proactive_logic.verify.crosscheck import crosscheck, crosscheck_early
 from proactive_logic.vocabulary import EngineName, Source
+from registry import TRACING_CHECKERS, EVERY_ENGINE  # noqa: E402
 
 EXAMPLES = ROOT / "examples"
 HIKERS = EXAMPLES / "two-hikers"
@@ -134,7 +135,7 @@ def test_every_engine_agrees_on_a_fused_des(tmp_path_factory, fuse, weight, valu
     (directory / "scenario.toml").write_text(text)
     loaded = load(directory)
     states = loaded.all_states()
-    engines = [make_engine(n, loaded.system) for n in ("reference", "vector", "asp", "smt")]
+    engines = [make_engine(n, loaded.system) for n in EVERY_ENGINE]
     assert crosscheck(loaded.system, engines, states, 2).mismatches == []
     pipeline = Pipeline(loaded.scenario, loaded.system)
     assert crosscheck_early(pipeline, ["reference", "asp", "smt"], states, 2, pipeline.engine.conventions,
@@ -205,7 +206,7 @@ def test_intends_a_human_a_goal_in_both_checkers(hikers):
              "F (intends(ann, hiking) & intends(ben, fishing))": False,
              "G ((intends(ann, shopping) & intends(ben, fishing)) -> !did(warn(ann)))": True}
     for text, expected in cases.items():
-        for checker in ("asp", "explicit"):
+        for checker in TRACING_CHECKERS:
             assert check(loop, start, parse(text), None, checker).holds == expected, (text, checker)
 
 
@@ -245,7 +246,7 @@ def test_the_robots_choices(hikers, together, key):
 
 
 @pytest.mark.parametrize("name", ["two-hikers", "breakfast-together"])
-@pytest.mark.parametrize("checker", ["asp", "explicit"])
+@pytest.mark.parametrize("checker", TRACING_CHECKERS)
 def test_the_properties_hold_or_fail_as_expected(capsys, name, checker):
     assert main(["check", str(EXAMPLES / name), "--all", "--checker", checker, "--json"]) == 0
     checks = json.loads(capsys.readouterr().out)["checks"]
@@ -321,7 +322,7 @@ def test_a_single_human_may_have_a_name(tmp_path):
     loaded = load(_copy(tmp_path, EXAMPLES / "hiking", named))
     assert [h.name for h in loaded.scenario.humans] == ["user"] and not loaded.scenario.several_humans
     loop = loop_of(loaded, Policy("integrated", 2))
-    for checker in ("asp", "explicit"):
+    for checker in TRACING_CHECKERS:
         assert check(loop, loaded.state("s0"), parse("G (intends(hiking) -> intends(user, hiking))"), None, checker).holds
 
 

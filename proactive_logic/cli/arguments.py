@@ -7,7 +7,7 @@ from fractions import Fraction
 
 from .. import __version__
 from ..model.conventions import MAX_LENGTH
-from ..vocabulary import AspEncoding, Checker, EngineName, Mode, PictureFormat, PolicyName, RecognitionMethod, words
+from ..vocabulary import CHECKER_DOES, AspEncoding, Checker, described, EngineName, Mode, PictureFormat, PolicyName, RecognitionMethod, words
 from .options import (
     EXIT_CODES_HELP, Parser, bounded, conventions_option, engine_and_json, engine_options, json_option, lookahead_option,
     planner_options, positive_at_most, rational, scenario_argument, seconds, set_option, solver_timeout_option, start_option,
@@ -139,10 +139,8 @@ def _check(sub) -> None:
     start_option(p)
     set_option(p)
     p.add_argument("--checker", choices=tuple(Checker),
-                   help="asp: clingo, incremental, shortest counterexamples (the default with -H or on an acyclic "
-                        "loop); explicit: Python, the formula's automaton (the default on a loop with cycles); "
-                        "storm: Storm's verdict (pip install 'proactive-logic[storm]'), the explicit checker's "
-                        "counterexample")
+                   help="default: asp with -H or on an acyclic loop, explicit on a loop with cycles. "
+                        + described(CHECKER_DOES))
     p.add_argument("--trace-out", metavar="FILE", help="write the counterexample as JSON (proactive-logic/trace@2: a finite trace or a lasso)")
     p.add_argument("--facts-out", metavar="FILE",
                    help="write the loop and the formula as facts for encodings/asp/loop.lp, "
@@ -292,8 +290,8 @@ def _synthesize(sub) -> None:
     lookahead_option(p, help="EqM's look-ahead K (default: the scenario's)", old_spelling=False)
     start_option(p)
     p.add_argument("--checker", choices=tuple(Checker),
-                   help="asp, explicit or storm (default: as check's); the witness is re-checked with asp, or with "
-                        "explicit when asp ran")
+                   help="default: as check's; the witness is re-checked with asp, or with explicit when asp ran. "
+                        + described(CHECKER_DOES))
     p.add_argument("--max-checks", type=positive_at_most(MAX_CHECKS_LIMIT), default=200, metavar="N",
                    help="at most N closed-loop checks (default: 200); an answer cut short says so")
     conventions_option(p)
@@ -332,7 +330,7 @@ def _sweep(sub) -> None:
     p.add_argument("--state", metavar="S", help="with --property the start state (default: the initial one); "
                                                 "else the one state whose choice is swept")
     p.add_argument("--checker", choices=tuple(Checker),
-                   help="with --property: asp, explicit or storm (default: as check's)")
+                   help="with --property (default: as check's). " + described(CHECKER_DOES))
     cluster_options(p)
     p.add_argument("-o", "--output", metavar="FILE", help="write the table as FILE.csv or FILE.json "
                                                          "(default: print a text table)")

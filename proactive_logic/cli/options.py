@@ -21,7 +21,7 @@ from ..exact import parse_fraction
 from ..limits import DEFAULT_PLANNER, DEFAULT_TIMEOUT, MAX_WORKERS
 from ..model.conventions import MAX_LOOKAHEAD, NAMED as CONVENTIONS
 from ..report.table import terminal_width
-from ..vocabulary import CLI_ENGINES, AspEncoding
+from ..vocabulary import CLI_ENGINES, ENGINE_DOES, AspEncoding, described
 
 EXIT_CODES_HELP = "exit codes:\n" + "".join(f"  {int(code):<3} {meaning}\n" for code, meaning in EXIT_MEANINGS.items())
 
@@ -227,7 +227,8 @@ def solver_timeout_option(p: argparse.ArgumentParser) -> None:
 
 def engine_options(p: argparse.ArgumentParser, help: str = "which engine computes (default: reference)",
                    show_encoding: bool = True, default: str = "reference") -> None:
-    p.add_argument("--engine", choices=CLI_ENGINES, default=default, help=help)
+    p.add_argument("--engine", choices=CLI_ENGINES, default=default,
+                   help=f"{help}. " + described({e: ENGINE_DOES[e] for e in CLI_ENGINES}))
     p.add_argument("--asp-encoding", choices=tuple(AspEncoding), default=AspEncoding.EXPLICIT,
                    help="with --engine asp: the explicit or the factored encoding (scenarios only)"
                    if show_encoding else argparse.SUPPRESS)

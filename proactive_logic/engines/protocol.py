@@ -21,7 +21,7 @@ from ..model.opportunity import Evaluation, Opportunity
 from ..model.compact import CompactStates
 from ..model.system import DynamicSystem, ExplicitSystem, StateKey
 from ..scenario.system import ScenarioSystem
-from ..vocabulary import AspEncoding, EngineName, words
+from ..vocabulary import ENGINE_DOES, AspEncoding, EngineName, words
 from .reference import ReferenceEngine
 
 
@@ -73,21 +73,22 @@ class EngineEntry:
 
     name: EngineName
     make: Callable[[DynamicSystem, Conventions, float | None], Engine]
-    does: str                       # one line, for --help and the docs
     scenarios_only: bool = False    # it reads a scenario's rules (not an explicit system)
     fused_des: bool = True          # it takes a Des fused from several humans'
     crosscheck: bool = True         # among crosscheck's engines by default
 
+    @property
+    def does(self) -> str:
+        """One line, for ``--help`` and the docs (:data:`~proactive_logic.vocabulary.ENGINE_DOES`)."""
+        return ENGINE_DOES[self.name]
+
 
 ENGINES: dict[EngineName, EngineEntry] = {e.name: e for e in (
-    EngineEntry(EngineName.REFERENCE, _reference, "the definitions, exact, memoised (the reference)"),
-    EngineEntry(EngineName.VECTOR, _vector, "the same definitions per state for all actions at once (numpy)",
-                crosscheck=False),
-    EngineEntry(EngineName.ASP, _asp(AspEncoding.EXPLICIT), "clingo on the explicit encoding (encodings/asp/)"),
-    EngineEntry(EngineName.ASP_FACTORED, _asp(AspEncoding.FACTORED),
-                "clingo on the factored encoding, which reads a scenario's rules", scenarios_only=True,
-                fused_des=False),
-    EngineEntry(EngineName.SMT, _smt, "z3 on exact reals (SMT-LIB)"),
+    EngineEntry(EngineName.REFERENCE, _reference),
+    EngineEntry(EngineName.VECTOR, _vector, crosscheck=False),
+    EngineEntry(EngineName.ASP, _asp(AspEncoding.EXPLICIT)),
+    EngineEntry(EngineName.ASP_FACTORED, _asp(AspEncoding.FACTORED), scenarios_only=True, fused_des=False),
+    EngineEntry(EngineName.SMT, _smt),
 )}
 """The engines (``--engine``, ``crosscheck --engines``): the one table the CLI, the
 façade, crosscheck and the tests read."""

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 from ..errors import InputError
 from ..progress import Progress
-from ..vocabulary import Checker, count, words
+from ..vocabulary import CHECKER_DOES, Checker, count, words
 from ..ltlf.syntax import Atom, Did, Formula, Intends, position
 from ..model.atoms import family
 from ..model.system import StateKey
@@ -30,9 +30,6 @@ from .mdp import of_positions, of_reachable
 from .reachable import Reachable, reachable
 from .replay import Counterexample, ReplayFailure, replay
 from .trace import Trace
-
-CHECKERS = tuple(Checker)
-
 
 @dataclass(frozen=True)
 class Verdict:
@@ -102,15 +99,18 @@ class CheckerEntry:
 
     name: Checker
     find: Callable[[LoopGraph | Reachable, Formula, float | None, object], Trace | None]
-    does: str
     own_traces: bool = True      # its counterexamples are its own (Storm's verdict is its own, the trace the explicit checker's)
+
+    @property
+    def does(self) -> str:
+        """One line, for ``--help`` and the docs (:data:`~proactive_logic.vocabulary.CHECKER_DOES`)."""
+        return CHECKER_DOES[self.name]
 
 
 CHECKERS: dict[Checker, CheckerEntry] = {c.name: c for c in (
-    CheckerEntry(Checker.ASP, _asp, "clingo: encodings/asp/loop.lp (bounded, acyclic), lasso.lp (cycles); shortest answers"),
-    CheckerEntry(Checker.EXPLICIT, _explicit, "Python: progression (bounded, acyclic), the automaton product (cycles)"),
-    CheckerEntry(Checker.STORM, _storm, "Storm through stormpy: the loop as an MDP, LTL by its own automata; verdicts",
-                 own_traces=False),
+    CheckerEntry(Checker.ASP, _asp),
+    CheckerEntry(Checker.EXPLICIT, _explicit),
+    CheckerEntry(Checker.STORM, _storm, own_traces=False),
 )}
 """The closed-loop checkers (``check --checker``): the one table the CLI, the façade and the tests read."""
 
