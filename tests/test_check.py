@@ -24,7 +24,7 @@ from proactive_logic.loop.replay import ReplayFailure, replay
 from proactive_logic.loop.trace import Trace, TraceStep
 from proactive_logic.model.system import ExplicitState, ExplicitSystem
 from strategies import explicit_systems
-from registry import TRACING_CHECKERS  # noqa: E402
+from registry import ALL_CHECKERS, TRACING_CHECKERS  # noqa: E402
 
 
 def all_traces(loop: ClosedLoop, start, horizon: int):
@@ -411,3 +411,17 @@ def test_deep_alternations_agree():
     verdicts = [check(loop, "s0", f, 12, checker) for checker in TRACING_CHECKERS]
     assert not verdicts[0].holds and not verdicts[1].holds
     assert verdicts[0].counterexample.reasons
+
+
+@pytest.mark.parametrize("checker", ALL_CHECKERS)
+def test_did_names_a_robot_action_by_its_scheme_and_by_its_pddl_action_alike(checker):
+    """EqM records a scheme (hiking's ``clean``, PDDL ``clean_dishes``; ``gather``, PDDL
+    ``bring``), HIRR's takeover the PDDL action: ``did`` of either name means the action."""
+    from proactive_logic.api import check as check_property
+
+    for policy, scheme, pddl in (("eqm", "clean", "clean_dishes"), ("integrated", "gather", "bring")):
+        for text in ("G !did({})", "F did({})", "G (dishes_dirty -> did({}))"):
+            by_scheme = check_property("hiking", text.format(scheme), policy, start="s1.0", checker=checker)
+            by_pddl = check_property("hiking", text.format(pddl), policy, start="s1.0", checker=checker)
+            assert by_scheme.holds == by_pddl.holds, (policy, text, checker)
+    assert not check_property("hiking", "G !did(clean_dishes)", "eqm", start="s1.0", checker=checker).holds

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from ..errors import InputError
 from ..progress import Progress
 from ..vocabulary import CHECKER_DOES, Checker, count, words
-from ..ltlf.syntax import Atom, Did, Formula, Intends, position
+from ..ltlf.syntax import Atom, Did, Formula, Intends, named_alike, position
 from ..model.atoms import family
 from ..model.system import StateKey
 from . import asp_check, explicit_check, lasso_check, product, storm_check
@@ -153,11 +153,12 @@ def check(loop: ClosedLoop, start: StateKey, formula: Formula, length: int | Non
     if not cyclic:
         progress.total = len(graph.positions)
     progress.working_on(f"searching ({checker})")
-    trace = find_violation(graph, formula, checker, timeout, progress)
+    searched_for = named_alike(formula, loop.system.same_action)   # did(a): a's scheme and PDDL names alike
+    trace = find_violation(graph, searched_for, checker, timeout, progress)
     searched = time.perf_counter()
     progress.working_on("replaying the counterexample")
-    counterexample = None if trace is None else replay(loop, start, None if cyclic else graph.length, trace, formula,
-                                                       checker)
+    counterexample = None if trace is None else replay(loop, start, None if cyclic else graph.length, trace,
+                                                       searched_for, checker)
     return Verdict(formula, loop.policy.name, loop.policy.lookahead, None if cyclic else graph.length,
                    length is not None, checker, trace is None, len(graph.decision_states),
                    graph.outcome_states() if cyclic else graph.states_covered(), None if cyclic else graph.traces(),

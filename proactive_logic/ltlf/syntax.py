@@ -23,7 +23,7 @@ on finite traces is in :mod:`proactive_logic.ltlf.semantics`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, replace
 from fractions import Fraction
 
 from lark import Lark, Token, Transformer
@@ -80,14 +80,20 @@ class Atom(Formula):
 
 @dataclass(frozen=True)
 class Did(Formula):
-    """The robot enacted ``action`` at this step (a family name matches every instance)."""
+    """The robot enacted ``action`` at this step (a family name matches every instance).
+
+    ``also``: the other names the same robot action is recorded under (a scheme's PDDL
+    action, a PDDL action's scheme), given by the system the formula is checked on
+    (:func:`named_alike`); the text of the formula is ``did(action)`` all the same."""
 
     action: str
     column: int = field(default=0, compare=False)
     line: int = field(default=1, compare=False)
+    also: frozenset[str] = frozenset()
 
     def matches(self, enacted: str | None) -> bool:
-        return enacted is not None and names_action(self.action, enacted)
+        return enacted is not None and (names_action(self.action, enacted)
+                                        or any(names_action(a, enacted) for a in self.also))
 
     def __str__(self) -> str:
         return f"did({self.action})"
@@ -371,3 +377,13 @@ def _syntax_problem(text: str, error: UnexpectedInput) -> str:
                        if not t.startswith("__")})
     wanted = f"; expected {', '.join(expected)}" if expected else ""
     return f"{position(text, line or 1, column or 1)}: unexpected {found}{wanted}"
+
+
+def named_alike(formula: Formula, also) -> Formula:
+    """``formula`` with each ``did(a)`` matching the names ``also(a)`` too (a function from
+    a name to the set of the other names of the same action)."""
+    if isinstance(formula, Did):
+        return replace(formula, also=frozenset(also(formula.action)))
+    changed = {f.name: named_alike(getattr(formula, f.name), also) for f in fields(formula)
+               if isinstance(getattr(formula, f.name), Formula)}
+    return replace(formula, **changed) if changed else formula

@@ -68,6 +68,11 @@ class DynamicSystem(Protocol[S]):
     def human_goals(self) -> Mapping[str, tuple[str, ...]]:
         """Each human's goal names (an explicit system has no humans)."""
 
+    def same_action(self, name: str) -> frozenset[str]:
+        """The other names of the robot action(s) ``name`` means: EqM records a scheme
+        (``turn_off``), HIRR's takeover the PDDL action (``turn_off_stove``); ``did(...)``
+        of either matches both (docs/properties.md)."""
+
     @property
     def des_combine(self) -> str:
         """How Des rules combine (``first``, ``min``, ``product``); ``given``: Des listed per state."""
@@ -233,6 +238,9 @@ class ExplicitSystem:
 
     def human_goals(self) -> Mapping[str, tuple[str, ...]]:
         return {}
+
+    def same_action(self, name: str) -> frozenset[str]:
+        return frozenset()
 
     @property
     def des_combine(self) -> str:

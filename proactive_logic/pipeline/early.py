@@ -268,6 +268,9 @@ class IntentionModel:
     def human_goals(self) -> dict[str, tuple[str, ...]]:
         return self.base.human_goals()
 
+    def same_action(self, name: str) -> frozenset[str]:
+        return self.base.same_action(name)
+
     @property
     def des_combine(self) -> str:
         return self.base.des_combine

@@ -33,7 +33,7 @@ from ..errors import ModelError
 from ..model.slice import explicit_slice
 from ..model.system import ActionName, Atoms, ExplicitSystem
 from .pddl import GroundAction
-from ..model.atoms import Condition
+from ..model.atoms import Condition, names_action
 from .spec import Scenario, fill
 
 
@@ -342,6 +342,16 @@ class ScenarioSystem:
 
     def human_goals(self) -> dict[str, tuple[str, ...]]:
         return {h.name: tuple(dict.fromkeys(g.name for g in h.goals)) for h in self.scenario.humans}
+
+    def same_action(self, name: str) -> frozenset[str]:
+        """A scheme's ground name and its PDDL action's, each for the other (``name`` may be a family)."""
+        found: set[str] = set()
+        for g in self._schemes.values():
+            if names_action(name, g.name):
+                found.add(g.pddl.name)
+            if names_action(name, g.pddl.name):
+                found.add(g.name)
+        return frozenset(found - {name})
 
     @property
     def des_combine(self) -> str:
