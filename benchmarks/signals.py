@@ -52,7 +52,7 @@ def commands(work: Path) -> dict[str, tuple[list[str], float]]:
                                        "fast-downward-opt"], 3.0),
         "check integrated (20 objects)": (["check", str(home), "--policy", "integrated", "--property", "G des >= 0"],
                                           3.0),
-        "sweep (embedded Dask)": (["sweep", "hiking", "--grid", "dirty_dishes=0..1/1000", "--grid", "K=0..3",
+        "sweep (embedded Dask)": (["sweep", "hiking", "--grid", "dirty_dishes=0..1:1000", "--grid", "K=0..3",
                                    "--workers", "2"], 8.0),
     }
 

@@ -189,7 +189,7 @@ def recognize(domain: str | Path, problem: str | Path, goals: str | Path, observ
 def sweep(scenario: str | Path, grid: Sequence[str], state: str | None = None, policy: str | None = None,
           property: str | None = None, length: int | None = None, workers: int | None = None):
     """The decision (or, with ``property``, the closed loop's verdict) in every cell of a
-    grid of parameter values (``proactive sweep``), e.g. ``grid=["dirty_dishes=0..1/2",
+    grid of parameter values (``proactive sweep``), e.g. ``grid=["dirty_dishes=0..1:2",
     "K=1..2"]``, on an embedded Dask cluster of ``workers`` processes: a
     :class:`~.sweeps.cells.Sweep`, its ``to_json()`` the command's JSON."""
     from .sweeps.cells import axes_of, question_of, sweep as sweep_cells

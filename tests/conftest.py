@@ -80,7 +80,7 @@ LONG = (
     "tests/test_contracts.py::test_a_closed_pipe_is_one_line_and_exit_2",
     "tests/test_cli.py::test_every_help_example_runs[proactive export hiking -o hiking.json]",
     # a cluster of two workers: test_sweep.py::test_two_workers_give_the_table_of_one_and_of_run by default
-    "tests/test_cli.py::test_every_help_example_runs[proactive sweep hiking --grid dirty_dishes=0..1/2/2 --grid K=1..2 --workers 2]",
+    "tests/test_cli.py::test_every_help_example_runs[proactive sweep hiking --grid dirty_dishes=0..1/2:2 --grid K=1..2 --workers 2]",
     # each policy and each example is in another case of the default profile
     "tests/test_synthesis.py::test_the_region_matches_check_on_every_example[errand-F intends(shopping)",
     "tests/test_cyclic_differential.py::test_explicit_asp_and_storm_agree[none-bounded]",

@@ -334,7 +334,7 @@ def test_ignorable_is_decided_per_turn_in_both_checkers():
 def test_a_huge_horizon_stops_at_the_longest_trace(capsys):
     # clingo is asked for traces up to the longest one (4 steps), not up to 100000
     assert main(["check", str(HIKING), "--policy", "eqm", "--property", "G true", "--horizon", "100000"]) == 0
-    assert "H = 100000" in capsys.readouterr().out
+    assert "H = 100000" in " ".join(capsys.readouterr().out.split())
 
 
 @pytest.mark.parametrize("formula, message", [

@@ -219,8 +219,9 @@ def test_command_line_numbers(capsys, workspace, data):
     one_case(capsys, workspace / "hiking", [*argv, option, value])
 
 
-GRIDS = st.one_of(st.text(max_size=30), NUMBERS.map(lambda n: f"K=0..{n}"), NUMBERS.map(lambda n: f"e=0..1/{n}"),
-                  st.tuples(NUMBERS, NUMBERS).map(lambda t: f"dirty_dishes={t[0]}..{t[1]}/3"),
+GRIDS = st.one_of(st.text(max_size=30), NUMBERS.map(lambda n: f"K=0..{n}"), NUMBERS.map(lambda n: f"e=0..1:{n}"),
+                  NUMBERS.map(lambda n: f"e=0..1/{n}"),      # the old form: refused with its new spelling
+                  st.tuples(NUMBERS, NUMBERS).map(lambda t: f"dirty_dishes={t[0]}..{t[1]}:3"),
                   st.lists(NUMBERS, max_size=4).map(lambda xs: "e=" + ",".join(xs)))
 
 

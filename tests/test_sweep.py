@@ -97,7 +97,7 @@ def run_json(capsys, argv: list[str], code: int = 0) -> dict:
 
 
 def test_two_workers_give_the_table_of_one_and_of_run(capsys):
-    argv = ["sweep", str(HIKING), "--grid", "dirty_dishes=0..1/2/2", "--grid", "K=1..2", "--json"]
+    argv = ["sweep", str(HIKING), "--grid", "dirty_dishes=0..1/2:2", "--grid", "K=1..2", "--json"]
     one = run_json(capsys, [*argv, "--workers", "1"])
     two = run_json(capsys, [*argv, "--workers", "2"])
     assert (one["workers"], two["workers"]) == (1, 2)
@@ -216,9 +216,12 @@ def test_every_cell_is_reported_as_it_finishes(scheduler):
 
 @pytest.mark.parametrize("extra, message", [
     (["--grid", "dirty_dishes=0..1"], "give the number of steps"),
+    (["--grid", "dirty_dishes=0..1/2"], "dirty_dishes=0..1:2 is 2 steps to 1"),   # the old form, and its new spelling
+    (["--grid", "dirty_dishes=0..1:x"], "the number of steps after the colon"),
+    (["--grid", "K=0..2:2"], "expected whole numbers"),
     (["--grid", "nope=0,1"], "unknown parameter 'nope'"),
     (["--grid", "K=1..2", "--grid", "K=3"], "K given more than once"),
-    (["--grid", "dirty_dishes=0..2/4"], "outside [0, 1]"),
+    (["--grid", "dirty_dishes=0..2:4"], "outside [0, 1]"),
     (["--grid", "K=0,1", "--picture", "x.txt"], "give a name ending in .svg or .png"),
     (["--grid", "K=0,1", "-o", "x.txt"], "give a name ending in .csv or .json"),
     (["--grid", "K=0,1", "--grid", "e=0,1", "--grid", "dirty_dishes=0,1", "--picture", "x.svg"], "one or two parameters"),
@@ -279,7 +282,7 @@ def test_a_signal_stops_the_cluster_at_once(tmp_path, sig, code, word):
     temporary.mkdir()
     env = dict(os.environ, PROACTIVE_TEST_MARK=mark, TMPDIR=str(temporary))
     process = subprocess.Popen([sys.executable, "-m", "proactive_logic", "sweep", "hiking", "--grid",
-                                "dirty_dishes=0..1/1000", "--grid", "K=0..3", "--workers", "2"],
+                                "dirty_dishes=0..1:1000", "--grid", "K=0..3", "--workers", "2"],
                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env, cwd=tmp_path,
                                start_new_session=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
@@ -301,3 +304,11 @@ def test_a_signal_stops_the_cluster_at_once(tmp_path, sig, code, word):
         os.kill(pid, signal.SIGKILL)
     assert (process.returncode, err) == (code, f"proactive: {word}\n")
     assert seconds < SIGNAL_LIMIT and not left and not list(temporary.iterdir())
+
+
+def test_a_slash_is_only_a_fractions_in_a_grid(hiking):
+    from proactive_logic.scenario.values import grid
+
+    assert grid(hiking.scenario, "dirty_dishes=1/4..3/4:2")[1] == (Fraction(1, 4), Fraction(1, 2), Fraction(3, 4))
+    assert grid(hiking.scenario, "dirty_dishes=0..1/2:2")[1] == (0, Fraction(1, 4), Fraction(1, 2))
+    assert grid(hiking.scenario, "K=1..3")[1] == (1, 2, 3)

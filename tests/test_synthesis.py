@@ -248,7 +248,7 @@ def test_set_on_explain_and_run(capsys):
       "--set", "dirty_dishes=0.9"], "dirty_dishes is set twice"),
     (["synthesize", "hiking", "--policy", "eqm", "--property", "G true", "--vary", "dirty_dishes",
       "--range", "dirty_dishes=1/2..1/4"], "the range 1/2..1/4 is empty"),
-    (["sweep", "hiking", "--grid", "dirty_dishes=0..1/2/2", "--scheduler", "tcp://no-port"], "tcp://host:8786"),
+    (["sweep", "hiking", "--grid", "dirty_dishes=0..1/2:2", "--scheduler", "tcp://no-port"], "tcp://host:8786"),
 ])
 def test_values_past_their_limits_are_one_line(capsys, argv, says):
     assert main(argv) == 2

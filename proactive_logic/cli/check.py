@@ -22,7 +22,7 @@ from ..report.table import fill, render, with_legend
 from ..report.table import verdict as as_expected
 from ..scenario.loading import Loaded, load
 from ..vocabulary import count
-from .common import answer, hint_path, shown, conventions_of, with_settings, engine_of, pipeline_of, print_json, start_of, write_output
+from .common import answer, hint_path, shown, source_of, conventions_of, with_settings, engine_of, pipeline_of, print_json, start_of, write_output
 
 
 @dataclass(frozen=True)
@@ -84,7 +84,7 @@ def _check_one(loaded: Loaded, loops: Loops, args: argparse.Namespace) -> int:
     if args.json:
         print_json(verdict_json(system, verdict, loaded.source, start_name))
     else:
-        print(verdict_line(verdict, start_name, loaded.scenario))
+        print(verdict_line(verdict, start_name, loaded.scenario, source_of(args, loaded, args.system)))
         if verdict.counterexample is not None:
             print(counterexample_table(system, verdict.counterexample))
     if args.trace_out and verdict.holds:

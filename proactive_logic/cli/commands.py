@@ -27,7 +27,7 @@ from ..scenario.loading import load, load_scenario
 from ..verify.crosscheck import crosscheck_loaded
 from ..verify.reproduce import TABLES, reproduce
 from ..vocabulary import AspEncoding, EngineName, Mode, PictureFormat, count, words
-from .common import answer, hint_path, incomplete, shown, conventions_of, with_settings, lookahead_of, pipeline_of, print_json, start_of, write_output
+from .common import answer, hint_path, incomplete, source_of, conventions_of, with_settings, lookahead_of, pipeline_of, print_json, start_of, write_output
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -55,7 +55,8 @@ def cmd_run(args: argparse.Namespace) -> int:
                 {"scenario": scenario.name, "mode": mode, "steps": [step_json(loaded.system, l, d) for l, d in steps]}
             )
         else:
-            print(fill(f"{scenario.name}: mode {mode}, run {run.label}, {lookahead_words(scenario, mode, lookahead)}"))
+            settings = "".join(f", --set {s}" for s in args.set)
+            print(fill(f"{scenario.name}{settings}: mode {mode}, run {run.label}, {lookahead_words(scenario, mode, lookahead)}"))
             print(decision_table(loaded, steps))
             print()
     if args.json:
@@ -102,7 +103,7 @@ def cmd_explain(args: argparse.Namespace) -> int:
 
             progress.working_on(f"sensitivity at {state_name}")
             intervals = sensitivity(pipeline, decision, mode, lookahead)
-    source = shown(args.system, loaded.source) if args.system is not None else loaded.source
+    source = source_of(args, loaded, args.system)
     if args.json:
         print_json(explanation_json(explanation, loaded.source, intervals))
     else:
@@ -160,7 +161,7 @@ def cmd_crosscheck(args: argparse.Namespace) -> int:
     def text() -> list[str]:
         where = (f"mode early (each state's intention-aware system, K {'following the plan' if loaded.scenario.plan_lookahead else lookahead})"
                  if early else f"K = {lookahead}")
-        lines = [fill(f"{shown(args.system, loaded.source)}: {where}, engines {', '.join(report.engines)}"),
+        lines = [fill(f"{source_of(args, loaded, args.system)}: {where}, engines {', '.join(report.engines)}"),
                  fill(f"{count(report.states, 'state')}, {count(report.quantities, 'quantity', 'quantities')} (every Opp_i(a, s, k), Eq and the choice), "
                  f"{count(report.values, 'value')} compared: {count(len(report.mismatches), 'mismatch', 'mismatches')}")]
         if report.mismatches:
@@ -296,8 +297,16 @@ def cmd_prove(args: argparse.Namespace) -> int:
                   lambda: [proof_table(list(run.records), written),
                            *([fill(f"queries and answers of the unbounded proofs: {written}/unbounded")]
                              if unbounded and written else []),
-                           f"{count(len(run.records), 'theorem')}, {'all as expected' if ok else 'NOT ALL AS EXPECTED'}"],
+                           f"{_theorems_and_proofs(run.records)}, {'all as expected' if ok else 'NOT ALL AS EXPECTED'}"],
                   ok)
+
+
+def _theorems_and_proofs(records) -> str:
+    """``3 theorems``; a theorem proved in both scopes: ``1 theorem, 2 proofs (unbounded and bounded)``."""
+    names = {r.theorem.name for r in records}
+    if len(names) == len(records):
+        return count(len(names), "theorem")
+    return f"{count(len(names), 'theorem')}, {count(len(records), 'proof')} (unbounded and bounded)"
 
 
 def cmd_scenarios(args: argparse.Namespace) -> int:

@@ -9,12 +9,12 @@ import os
 import shlex
 import sys
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Sequence
 
 from ..engines.protocol import make_engine
 from ..errors import ExitCode, InputError, one_line
 from ..io.files import write_atomically
-from ..io.resources import resolve
+from ..io.resources import DEFAULT_SCENARIO, resolve
 from ..model.conventions import NAMED as CONVENTIONS
 from ..model.conventions import Conventions
 from ..pipeline.decision import Pipeline
@@ -71,12 +71,23 @@ def start_of(loaded: Loaded, args: argparse.Namespace) -> str:
     return name
 
 
-def shown(given: str | None, path: str | Path) -> str:
+def shown(given: str | None, path: str | Path, scenario=None, settings: Sequence[str] = ()) -> str:
     """How an answer names its input: a built-in example by the name it was given
-    by (``hiking (built-in)``), else the path read."""
+    by (``hiking (built-in)``), a scenario by its ``name`` and the file read
+    (``cooking (scenario.toml)``), else the path read; then every ``--set`` in force."""
     if given is not None and resolve(given) != Path(given):
-        return f"{given} (built-in)"
-    return str(path)
+        text = f"{given} (built-in)"
+    elif scenario is not None and scenario.name and scenario.name != str(path):
+        text = f"{scenario.name} ({path})"
+    else:
+        text = str(path)
+    return text + "".join(f", --set {s}" for s in settings)
+
+
+def source_of(args: argparse.Namespace, loaded: Loaded, given: str | None) -> str:
+    """:func:`shown` for a command's input ``given`` (``None``: the built-in default)."""
+    return shown(given if given is not None else DEFAULT_SCENARIO, loaded.source, loaded.scenario,
+                 getattr(args, "set", None) or ())
 
 
 def hint_path(output: str) -> str:

@@ -62,7 +62,7 @@ EXAMPLES = {
     "explain": ["proactive explain hiking --state s2.0", "proactive explain hiking --state s1.0 --mode early --json",
                 "proactive explain hiking-dirty-dishes --state s1.0 --sensitivity"],
     "prove": ["proactive prove --theorem k-zero-is-opp0", "proactive prove --theorem desirable-state-in-equilibrium --json"],
-    "sweep": ["proactive sweep hiking --grid dirty_dishes=0..1/2/2 --grid K=1..2 --workers 2",
+    "sweep": ["proactive sweep hiking --grid dirty_dishes=0..1/2:2 --grid K=1..2 --workers 2",
               "proactive sweep hiking --grid K=0..2 --grid e=1/4,1/2 --policy integrated "
               "--property '!(!did(warn) U (outside(user) & current_weather(hail)))' --picture warned.svg --json"],
 }

@@ -34,7 +34,7 @@ from ..report.table import fill
 from ..scenario.loading import load_scenario
 from ..scenario.values import parameter, shown_value, value_range
 from ..vocabulary import Checker, count
-from .common import conventions_of, incomplete, lookahead_of, print_json, shown, start_of
+from .common import conventions_of, incomplete, lookahead_of, print_json, source_of, start_of
 
 
 def _parameters(loaded, args: argparse.Namespace):
@@ -116,7 +116,7 @@ def cmd_synthesize(args: argparse.Namespace) -> int:
     if args.json:
         print_json(document)
     else:
-        print(synthesis_text(result, document, shown(args.scenario, loaded.source) if args.scenario else loaded.source))
+        print(synthesis_text(result, document, source_of(args, loaded, args.scenario)))
     if result.status == "incomplete":
         found = "a witness was found and re-checked; " if result.witness is not None else "no witness yet; "
         return incomplete(f"stopped after {count(len(result.cells), 'closed-loop check')} (--max-checks "

@@ -18,7 +18,7 @@ from ..report.table import fill
 from ..scenario.loading import load, load_scenario
 from ..scenario.system import ScenarioSystem
 from ..vocabulary import count
-from .common import engine_of, lookahead_of, shown, start_of, write_output
+from .common import engine_of, lookahead_of, shown, source_of, start_of, write_output
 
 
 def cmd_opps(args: argparse.Namespace) -> int:
@@ -64,7 +64,7 @@ def cmd_opps(args: argparse.Namespace) -> int:
                         **({"state": labels[ev.state]} if ev.state in labels else {})} for ev in evaluations]
             text = json.dumps({"states": objects} if args.all_states else objects[0], indent=2)
         else:
-            text = (fill(f"{shown(args.system, loaded.source)}: K = {lookahead}, engine {engine.name}") + "\n"
+            text = (fill(f"{source_of(args, loaded, args.system)}: K = {lookahead}, engine {engine.name}") + "\n"
                     + evaluation_table(loaded, [(labels.get(ev.state, system.label(ev.state)), ev) for ev in evaluations]))
     print(text)
     return ExitCode.OK

@@ -23,7 +23,7 @@ on finite traces is in :mod:`proactive_logic.ltlf.semantics`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, field, fields, is_dataclass, replace
 from fractions import Fraction
 
 from lark import Lark, Token, Transformer
@@ -384,6 +384,8 @@ def named_alike(formula: Formula, also) -> Formula:
     a name to the set of the other names of the same action)."""
     if isinstance(formula, Did):
         return replace(formula, also=frozenset(also(formula.action)))
+    if not is_dataclass(formula) or isinstance(formula, type):
+        return formula
     changed = {f.name: named_alike(getattr(formula, f.name), also) for f in fields(formula)
                if isinstance(getattr(formula, f.name), Formula)}
-    return replace(formula, **changed) if changed else formula
+    return replace(formula, **changed) if changed else formula  # type: ignore[return-value]

@@ -52,9 +52,11 @@ def verdict_words(v: Verdict) -> str:
     return f"{v.word} for traces of at most {v.length} steps" if v.bounded and v.holds else v.word
 
 
-def verdict_line(v: Verdict, start: str, scenario=None) -> str:
+def verdict_line(v: Verdict, start: str, scenario=None, source: str | None = None) -> str:
+    """The verdict, the formula, and what was checked (``source``: how the input is named)."""
     head = f"{verdict_words(v)}: {v.formula}"
     where = f"policy {v.policy}, {lookahead_words(scenario, v.policy, v.lookahead)}, from {start}"
+    where = where if source is None else f"{source}, {where}"
     tail = "" if v.holds else "\n  the counterexample below has been replayed by the reference simulator"
     return fill(f"{head}\n  {where}: {scope(v)}{tail}")
 

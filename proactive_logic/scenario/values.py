@@ -8,14 +8,15 @@ One place reads them and builds the changed scenario, for ``--set``
 Text forms
     ``NAME=VALUE``          a setting (``--set dirty_dishes=1/5``)
     ``NAME=LO..HI``         a closed range (``--range dirty_dishes=0..1/2``)
-    ``NAME=LO..HI/N``       a grid of N equal steps, N + 1 values (``0..1/10``: 0, 1/10, ..., 1);
-                            the last ``/N`` is always the number of steps, so ``1/4..3/4/2`` is 1/4, 1/2, 3/4
+    ``NAME=LO..HI:N``       a grid of N equal steps, N + 1 values (``0..1:10``: 0, 1/10, ..., 1;
+                            ``1/4..3/4:2`` is 1/4, 1/2, 3/4); a slash is only ever a fraction's
     ``K=LO..HI``            every whole look-ahead from LO to HI
     ``NAME=V1,V2,...``      a grid of listed values
 """
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, replace
 from fractions import Fraction
 from typing import Mapping
@@ -108,26 +109,31 @@ def value_range(scenario: Scenario, text: str, where: str = "--range") -> tuple[
 
 
 def grid(scenario: Scenario, text: str, where: str = "--grid") -> tuple[Parameter, tuple]:
-    """``NAME=LO..HI/N``, ``K=LO..HI`` or ``NAME=V1,V2,...``: the values in order, each once."""
+    """``NAME=LO..HI:N`` (N equal steps), ``K=LO..HI`` or ``NAME=V1,V2,...``: the values in
+    order, each once.  A slash is only ever a fraction's (``0..1/2:4``: from 0 to 1/2 in 4
+    steps); the old ``LO..HI/N`` is refused with the new spelling."""
     p, rest = _split(scenario, text, where, True)
     if ".." not in rest:
         values = [value_of(p, v, where) for v in rest.split(",")]
     else:
         low, _, right = rest.partition("..")
+        high, colon, n = right.partition(":")
         steps = None
-        if "/" in right and not (p.whole and right.count("/") == 0):
-            high, _, n = right.rpartition("/")
+        if colon:
             if p.whole or not high:
-                raise InputError(None, where, f"{p.name}: expected LO..HI/N (N steps), got {text!r}"
+                raise InputError(None, where, f"{p.name}: expected LO..HI:N (N steps), got {text!r}"
                                  if not p.whole else f"K: expected whole numbers LO..HI, got {text!r}")
             if not n.strip().isdigit() or len(n.strip()) > 9 or int(n) < 1:
-                raise InputError(None, where, f"{p.name}: the number of steps after the last / must be a whole "
+                raise InputError(None, where, f"{p.name}: the number of steps after the colon must be a whole "
                                               f"number from 1 to {MAX_GRID}, got {excerpt(n)!r}")
             steps = int(n)
-        else:
-            high = right
-            if not p.whole:
-                raise InputError(None, where, f"{p.name}: give the number of steps: {p.name}={low}..{right}/N")
+        elif not p.whole:
+            old = re.fullmatch(r"(.+)/(\d+)", right.strip())
+            hint = (f" (the old form LO..HI/N is no longer read, a slash is a fraction's: "
+                    f"{p.name}={low}..{old.group(1)}:{old.group(2)} is {old.group(2)} steps to {old.group(1)})"
+                    if old else "")
+            raise InputError(None, where, f"{p.name}: give the number of steps after a colon: "
+                                          f"{p.name}={low}..{right}:N{hint}")
         lo, hi = value_of(p, low, where), value_of(p, high, where)
         if lo > hi:
             raise InputError(None, where, f"{p.name}: the range {shown_value(lo)}..{shown_value(hi)} is empty")
