@@ -103,14 +103,17 @@ def decide(system: System, state: str, mode: str = Mode.INTEGRATED, lookahead: i
     return pipeline_of(got, engine).decide(states[-1], mode, K, states)
 
 
-def explain(system: System, state: str, mode: str | None = None, lookahead: int | None = None) -> Explanation:
+def explain(system: System, state: str, mode: str | None = None, lookahead: int | None = None,
+            full: bool = False) -> Explanation:
     """Why the decision at ``state`` is what it is (``proactive explain``): the chosen
-    opportunity and its runner-up, each with its derivation."""
+    opportunity, the best one it beat (``beaten``, any action, and ``decided_by``: why)
+    and its runner-up of another action, each with its derivation; unnamed states by
+    their differences from ``state`` (``full``: by their atoms)."""
     got = loaded(system)
     chosen_mode = mode or (Mode.INTEGRATED if got.scenario is not None else Mode.EQM)
     decision = decide(got, state, chosen_mode, lookahead)
     change = got.scenario.des_change if got.scenario is not None else None
-    return explain_decision(got.system, decision, DEFAULT, change=change)
+    return explain_decision(got.system, decision, DEFAULT, change=change, full=full)
 
 
 def sensitivity(system: System, state: str, mode: str = Mode.INTEGRATED,

@@ -229,7 +229,7 @@ def test_check_exit_codes_json_and_trace_file(tmp_path, capsys):
     assert main(["check", str(HIKING), "--policy", "eqm", "--property", WARNED, "--trace-out", str(held)]) == 0
     assert not held.exists()
     text = capsys.readouterr().out
-    assert text.startswith("holds: ") and "24 traces" in text
+    assert text.startswith("holds: ") and "24 traces" in " ".join(text.split())
 
 
 def test_check_counterexample_table(capsys, monkeypatch):

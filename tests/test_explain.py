@@ -4,6 +4,7 @@ exactly and compared with the engines', its witnesses and the JSON contract."""
 from __future__ import annotations
 
 import json
+from fractions import Fraction
 
 import pytest
 from hypothesis import given, settings, strategies as st
@@ -14,7 +15,8 @@ from proactive_logic.cli import main
 from proactive_logic.engines.reference import ReferenceEngine
 from proactive_logic.model.conventions import NAMED
 from proactive_logic.pipeline.decision import Decision, Pipeline
-from proactive_logic.pipeline.explain import Deriver, explain
+from proactive_logic.model.opportunity import Opportunity, best_first
+from proactive_logic.pipeline.explain import Deriver, decided_by, differences, explain
 from proactive_logic.scenario.loading import load
 from strategies import explicit_systems
 
@@ -39,12 +41,16 @@ def test_every_choice_at_every_named_state_and_mode_is_derived(name):
             if e.runner_up is not None:
                 assert (e.runner_up[0].action, e.runner_up[0].human) != (o.action, o.human)
                 assert e.runner_up[1].value == e.runner_up[0].degree <= o.degree
+            ranked = best_first(decision.opportunities)
+            if len(ranked) > 1:     # the decisive comparison: the best of all the others, of any action
+                assert e.beaten[0] == ranked[1] and e.beaten[1].value == ranked[1].degree
+                assert o.sort_key() < e.beaten[0].sort_key() and e.decided_by
 
 
 def test_the_witnesses_of_the_warning_at_s20(capsys):
     assert main(["explain", str(EXAMPLES / "hiking"), "--state", "s2.0", "--json"]) == 0
     document = json.loads(capsys.readouterr().out)
-    assert set(document) == {"source", "state", "mode", "lookahead", "eq", "chosen", "runner_up"}
+    assert set(document) == {"source", "state", "mode", "lookahead", "eq", "chosen", "beaten", "decided_by", "runner_up"}
     chosen = document["chosen"]
     assert (chosen["type"], chosen["action"], chosen["k"], chosen["degree"]) == (5, "warn", 2, "1")
     undesirable, benefit = chosen["derivation"]["children"]
@@ -89,3 +95,19 @@ def test_every_degree_of_random_systems_is_derived_exactly(system, conventions):
         decision = Decision("eqm", state, evaluation.eq, evaluation.opportunities, evaluation.chosen, None, None,
                             evaluation, system.lookahead)
         explain(system, decision, conv)
+
+
+def test_a_tie_says_what_broke_it():
+    """The same action now (Opp_5) and in one step (Opp_3), both 1: the lower type wins."""
+    later, now = Opportunity(3, "turn_off", "s", 1, Fraction(1), Fraction(1)), Opportunity(5, "turn_off", "s", 0, Fraction(1), Fraction(1))
+    assert best_first([now, later])[0] == later
+    assert decided_by(later, now) == "a tie in degree (1), broken by the lower type (Opp_3 before Opp_5)"
+    assert decided_by(Opportunity(0, "a", "s", 0, Fraction(1, 2), Fraction(1)), now).startswith("a higher degree")
+
+
+def test_an_unnamed_state_is_shown_by_its_differences(hiking):
+    system = hiking.system
+    root = hiking.state("s2.0")
+    after = next(iter(system.results("warn", root)))
+    assert differences(system, root, after) == "s{+warned(user)}"
+    assert differences(system, root, root) == "s{}"

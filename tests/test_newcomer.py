@@ -109,7 +109,8 @@ def test_a_table_wraps_at_words_and_keeps_what_it_says():
     cells = [[c.strip() for c in line.split("|")] for line in body]
     assert " ".join(row[1] for row in cells if row[1]) == rows[0][1]  # no word lost or broken
     assert "".join(row[2] for row in cells if row[2]).replace(" ", "") == rows[0][2].replace(" ", "")
-    assert render(["a"], [["x" * 30]], width=10).splitlines()[2] == "x" * 10  # a word too long is broken
+    cut = render(["a"], [["x" * 30]], width=10).splitlines()[2:]              # a word too long is cut, and says so
+    assert cut[0].endswith("\\") and "".join(line.strip().rstrip("\\") for line in cut) == "x" * 30
     assert render(["a", "b"], [["1"]], width=100) == "a | b\n--+--\n1 |"      # a short row is padded
     assert render(["a", "b"], [["1", "2"]], width=100) == "a | b\n--+--\n1 | 2"      # a table that fits is as it was
 

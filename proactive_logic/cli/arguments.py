@@ -259,6 +259,9 @@ def _explain(sub) -> None:
     p.add_argument("--state", metavar="S", help="the state (default: the scenario's initial state)")
     p.add_argument("--mode", choices=tuple(Mode), help="the proactive system (default: integrated for a scenario, eqm "
                                                   "for an explicit system)")
+    p.add_argument("--full", action="store_true",
+                   help="show every state by its atoms (default: a state without a name by what differs from the "
+                        "state explained, s{+burning, -stove_on})")
     p.add_argument("--sensitivity", action="store_true",
                    help="also, for each Des rule that can matter, the effect e and K: the exact interval of values "
                         "in which the decision stays, and the decision beyond each end (scenarios)")

@@ -93,7 +93,7 @@ def cmd_explain(args: argparse.Namespace) -> int:
 
             decision = Decision.of_eqm(ReferenceEngine(loaded.system, conventions).evaluate(state, lookahead))
             change = None
-        explanation = explain(loaded.system, decision, conventions, change=change)
+        explanation = explain(loaded.system, decision, conventions, change=change, full=args.full)
         intervals = None
         if args.sensitivity:
             if loaded.scenario is None:

@@ -101,6 +101,9 @@ class DynamicSystem(Protocol[S]):
     def clock_atom(self) -> str | None:
         """The predicate of the scenario's clock (``time``), hidden where states are compared."""
 
+    def time_of(self, state: S) -> int | None:
+        """The clock's time at ``state`` (``None`` without a clock)."""
+
     @property
     def several_humans(self) -> bool: ...
 
@@ -268,6 +271,9 @@ class ExplicitSystem:
 
     @property
     def clock_atom(self) -> str | None:
+        return None
+
+    def time_of(self, state: StateName) -> int | None:
         return None
 
     @property

@@ -100,7 +100,7 @@ def build_scene(system: DynamicSystem, start: StateKey, title: str, overlay: lis
     for step in overlay:
         if step.shown_as is not None:
             names.setdefault(step.state, step.shown_as)
-    clock = getattr(getattr(system, "scenario", None), "clock", None)
+    clock = system.clock_atom
     depth: dict = {start: 0}
     edges: list[Edge] = []
     expanded: set = set()
@@ -140,10 +140,11 @@ def build_scene(system: DynamicSystem, start: StateKey, title: str, overlay: lis
     explore([x for step in overlay for x in (step.state, step.outcome, step.next) if x is not None])
 
     def layer_of(s) -> int:
-        return clock.time_of(system.atoms(s)) if clock is not None else depth[s]
+        time = system.time_of(s)
+        return time if time is not None else depth[s]
 
     states = list(depth)
-    hidden = (lambda a: family(a) == clock.atom) if clock is not None else (lambda a: False)
+    hidden = (lambda a: family(a) == clock) if clock is not None else (lambda a: False)
     common = frozenset.intersection(*(frozenset(system.atoms(s)) for s in states))
     for s in states:
         if s not in names:
@@ -309,13 +310,13 @@ def _check_links(system, steps: list, states: list, outcomes: list, file: str, l
     itself or a result of the action it enacted, the next state a free-run successor."""
     from ..errors import ModelError
 
-    clock = getattr(getattr(system, "scenario", None), "clock", None)
+    clock = system.clock_atom
     try:
         for i, (s, r) in enumerate(zip(states, outcomes)):
             if clock is not None:
-                times = [a for a in system.atoms(s) if family(a) == clock.atom]
+                times = [a for a in system.atoms(s) if family(a) == clock]
                 if len(times) != 1:
-                    raise InputError(file, f"steps[{i}].atoms", f"a state has exactly one {clock.atom}(t) atom, "
+                    raise InputError(file, f"steps[{i}].atoms", f"a state has exactly one {clock}(t) atom, "
                                                                f"found {len(times)}")
             if r != s and r not in _results(system, steps[i].get("enacted"), s):
                 raise InputError(file, f"steps[{i}].outcome_atoms",

@@ -290,6 +290,9 @@ class IntentionModel:
     def clock_atom(self) -> str | None:
         return self.base.clock_atom
 
+    def time_of(self, state: Atoms) -> int | None:
+        return self.base.time_of(state)
+
     @property
     def several_humans(self) -> bool:
         return self.base.several_humans

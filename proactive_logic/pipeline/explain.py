@@ -18,7 +18,8 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from ..engines.reference import ReferenceEngine
-from ..exact import ONE, format_degree
+from ..exact import ONE, format_decimal, format_degree
+from ..model.atoms import family
 from ..model.conventions import INAPPLICABLE_BENEFIT, Conventions, DEFAULT
 from ..model.opportunity import Opportunity, best_first
 from ..model.system import DynamicSystem
@@ -52,19 +53,46 @@ class Explanation:
     eq: Fraction
     chosen: tuple[Opportunity, Term] | None
     runner_up: tuple[Opportunity, Term] | None
+    """The best opportunity of another action (or of another human's HIRR)."""
+    beaten: tuple[Opportunity, Term] | None = None
+    """The best opportunity the chosen one beat, of any action: the same action at
+    another k or of another type counts (``turn_off`` now against in one step)."""
+    decided_by: str | None = None
+    """Why the chosen one comes first (:func:`decided_by`): a higher degree, or the tie-break."""
+
+
+def decided_by(first: Opportunity, second: Opportunity) -> str:
+    """Which part of the choice's order (:meth:`Opportunity.sort_key`) puts ``first`` before ``second``."""
+    if first.degree != second.degree:
+        return f"a higher degree ({format_decimal(first.degree)} > {format_decimal(second.degree)})"
+    tie = f"a tie in degree ({format_decimal(first.degree)}), broken by "
+    if first.kind != second.kind:
+        return tie + f"the lower type (Opp_{first.kind} before Opp_{second.kind})"
+    if first.benefit != second.benefit:
+        return tie + f"the higher benefit ({format_decimal(first.benefit)} > {format_decimal(second.benefit)})"
+    if first.k != second.k:
+        return tie + f"the nearer step (k = {first.k} before k = {second.k})"
+    if first.action != second.action:
+        return tie + f"the action's name ({first.action} before {second.action})"
+    return tie + "the source and whom it serves"
 
 
 class Deriver:
     """Derivations in one system (the scenario's, or the early mode's ``Sigma_I``)."""
 
-    def __init__(self, system: DynamicSystem, conventions: Conventions = DEFAULT, rules_of=None) -> None:
+    def __init__(self, system: DynamicSystem, conventions: Conventions = DEFAULT, rules_of=None,
+                 root=None) -> None:
         self.system = system
         self.engine = ReferenceEngine(system, conventions)
         self.conventions = conventions
         self.rules_of = rules_of or (lambda state: ())
+        self.root = root
+        """The state explained: an unnamed state is shown by what differs from it (``None``: its atoms)."""
 
     def _label(self, state) -> str:
-        return self.system.label(state)
+        if self.root is None or self.system.name_of(state) is not None:
+            return self.system.label(state)
+        return differences(self.system, self.root, state)
 
     def _order(self, states) -> list:
         system = self.system
@@ -133,13 +161,14 @@ class Deriver:
         return Term(text, best.value, parts[0].witness, parts[0].des_rules, parts)
 
 
-def hirr_derivation(system, decision: Decision, o: Opportunity, change, rules_of) -> Term:
+def hirr_derivation(system, decision: Decision, o: Opportunity, change, rules_of, label_of=None) -> Term:
     """Algorithm 3: ``min(1 - Des'(s), Des'(a(s)))`` with the Des change, and the plan."""
+    label_of = label_of or system.label
     proposal = decision.proposal_for(o)
     assert proposal is not None
     recognition = decision.recognitions.get(o.human)
     s = o.state
-    label = system.label(s)
+    label = label_of(s)
     now, after = system.des(s), system.des(proposal.result)
     lowered, raised = change.decrease(now), change.increase(after)
     plan = ", ".join(recognition.plan) if recognition is not None else ""
@@ -149,7 +178,7 @@ def hirr_derivation(system, decision: Decision, o: Opportunity, change, rules_of
         Term(f"1 - Des'({label}) = 1 - {change.mode} decrease(Des(s) = {format_degree(now)}), e = "
              f"{format_degree(change.effect)}", ONE - lowered, label, tuple(rules_of(s))),
         Term(f"Des'({proposal.robot_action}({label})) = {change.mode} increase(Des = {format_degree(after)})", raised,
-             system.label(proposal.result), tuple(rules_of(proposal.result))),
+             label_of(proposal.result), tuple(rules_of(proposal.result))),
     )
     value = min(ONE - lowered, raised)
     if value != o.degree:
@@ -158,12 +187,24 @@ def hirr_derivation(system, decision: Decision, o: Opportunity, change, rules_of
                 None, (), children[1:] if recognition is None else children)
 
 
+def differences(system: DynamicSystem, root, state) -> str:
+    """An unnamed state by what differs from ``root`` (the clock left out): ``s{+burning, -stove_on}``."""
+    clock = system.clock_atom
+    now, then = system.atoms(state), system.atoms(root)
+    shown = [f"+{a}" for a in sorted(now - then) if family(a) != clock] + \
+            [f"-{a}" for a in sorted(then - now) if family(a) != clock]
+    return "s{" + ", ".join(shown) + "}" if shown else "s{}"
+
+
 def explain(system, decision: Decision, conventions: Conventions = DEFAULT, rules_of=None,
-            change=None) -> Explanation:
-    """The decision's chosen opportunity and its runner-up (the best opportunity of
-    another action, or of another human's HIRR), each with its derivation."""
+            change=None, full: bool = False) -> Explanation:
+    """The decision's chosen opportunity, the best one it beat (of any action) and its
+    runner-up (the best opportunity of another action, or of another human's HIRR), each
+    with its derivation; unnamed states by their differences from the state explained
+    (``full``: by their atoms)."""
     rules_of = rules_of or system.des_rules
-    base = Deriver(system, conventions, rules_of)
+    root = None if full else decision.state
+    base = Deriver(system, conventions, rules_of, root)
     early = None
     if decision.model is not None:
         model = decision.model
@@ -175,7 +216,7 @@ def explain(system, decision: Decision, conventions: Conventions = DEFAULT, rule
                 return ("Des_I: decrease, predicted with the plan unfinished", *rules_of(state))
             return tuple(rules_of(state))
 
-        early = Deriver(model, conventions, early_rules)
+        early = Deriver(model, conventions, early_rules, root)
     helps = {i.party: help_action(i) for i in decision.model.intentions} if decision.model is not None else {}
     ranked = best_first(decision.opportunities)
 
@@ -184,11 +225,12 @@ def explain(system, decision: Decision, conventions: Conventions = DEFAULT, rule
             internal = helps.get(o.human) if o.source == Source.HIRR else None
             return o, early.opportunity(o, internal)
         if o.source == Source.HIRR:
-            return o, hirr_derivation(system, decision, o, change, rules_of)
+            return o, hirr_derivation(system, decision, o, change, rules_of, base._label)
         return o, base.opportunity(o)
 
     chosen = derived(ranked[0]) if ranked else None
     others = [o for o in ranked[1:] if (o.action, o.human) != (ranked[0].action, ranked[0].human)]
     runner_up = derived(others[0]) if others else None
+    beaten = derived(ranked[1]) if len(ranked) > 1 else None
     return Explanation(system.label(decision.state), str(decision.mode), decision.lookahead or 0, decision.eq,
-                       chosen, runner_up)
+                       chosen, runner_up, beaten, decided_by(ranked[0], ranked[1]) if len(ranked) > 1 else None)

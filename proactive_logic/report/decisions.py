@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 
 from ..model.opportunity import Evaluation, Opportunity
 from ..pipeline.decision import Decision
@@ -15,7 +17,6 @@ from .table import render, with_legend
 
 OPP_LEGEND = ("Opp_{3,4}(a, s, k) = d: opportunity types 3 and 4 of the robot's action a at this state s, "
               "with k steps of look-ahead, have degree d")
-ANY_LEGEND = "gather(any): every instance of the scheme alike"
 INTENTION_LEGEND = f"{NO_INTENTION}: no unique intention"
 DEAD_END = "dead end: the free-run ends here"
 DEAD_END_LEGEND = "a dead end has no future, so nothing can be inferred there"
@@ -32,10 +33,30 @@ def _activity_or_rest(system: DynamicSystem, state, chosen: str | None) -> str:
     return f"- ({DEAD_END})" if dead_end(system, state) else "-"
 
 
+def opp_legend(shown: str) -> str:
+    """What ``Opp_{i,j}(a, s, k) = d`` means, told with the first one the table shows."""
+    found = re.search(r"Opp_(\{[0-9,]+\}|[0-9])\(\s*([^,]+?),\s*s,\s*([0-9]+)\)\s*=\s*([0-9./]+)", shown)
+    if found is None:
+        return OPP_LEGEND if "Opp_" in shown else ""
+    types = found.group(1).strip("{}").split(",")
+    which = f"type {types[0]}" if len(types) == 1 else "types " + ", ".join(types[:-1]) + f" and {types[-1]}"
+    action, k, d = " ".join(found.group(2).split()), found.group(3), found.group(4)
+    return (f"Opp_{found.group(1)}({action}, s, {k}) = {d}: the opportunity of {which} for the robot's action "
+            f"{action} at this state s, with {k} step{'s' if k != '1' else ''} of look-ahead, has degree {d}")
+
+
+def any_legend(shown: str) -> str:
+    """What ``name(any)`` means, told with the schemes the table shows so."""
+    names = sorted(set(re.findall(r"([A-Za-z_][\w]*)\(\s*any\)", shown)))
+    if not names:
+        return ""
+    return "; ".join(f"{n}(any): every instance of {n} alike" for n in names)
+
+
 def _legend(system: DynamicSystem, states, rows: list[list[str]], intention: bool) -> tuple[str, ...]:
-    """The legend of the notation the ``rows`` use (and only that)."""
+    """The legend of the notation the ``rows`` use (and only that), told with what they show."""
     shown = "\n".join(cell for row in rows for cell in row)
-    return (OPP_LEGEND if "Opp_" in shown else "", ANY_LEGEND if "(any)" in shown else "",
+    return (opp_legend(shown), any_legend(shown),
             INTENTION_LEGEND if intention and f"\n{NO_INTENTION}\n" in f"\n{shown}\n" else "",
             DEAD_END_LEGEND if any(dead_end(system, s) for s in states) else "")
 
@@ -178,5 +199,6 @@ def evaluation_table(loaded: Loaded, evaluations: list[tuple[str, Evaluation]]) 
 def reproduction_table(cells: list[Cell]) -> str:
     rows = [[c.table, c.row, c.column, c.paper, c.computed, "yes" if c.match else "NO"] for c in cells]
     return with_legend(render(["table", "row", "column", "paper", "computed", "match"], rows),
-                       OPP_LEGEND, ANY_LEGEND, f"? in the paper's tables: no intention ({NO_INTENTION} here)",
+                       opp_legend("\n".join(c.computed for c in cells)),
+                       any_legend("\n".join(c.computed for c in cells)), f"? in the paper's tables: no intention ({NO_INTENTION} here)",
                        "[eqm: ...] or [hirr: ...]: which system proposed the opportunity chosen")

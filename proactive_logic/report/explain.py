@@ -51,7 +51,8 @@ def explanation_json(e: Explanation, source: str, intervals=None) -> dict:
         return {**opportunity_json(o, True), "benefit": format_degree(o.benefit), "derivation": term.to_json()}
 
     out = {"source": source, "state": e.state, "mode": e.mode, "lookahead": e.lookahead, "eq": format_degree(e.eq),
-           "chosen": one(e.chosen), "runner_up": one(e.runner_up)}
+           "chosen": one(e.chosen), "beaten": one(e.beaten), "decided_by": e.decided_by,
+           "runner_up": one(e.runner_up)}
     if intervals is not None:
         out["sensitivity"] = [interval_json(i) for i in intervals]
     return out
@@ -77,12 +78,17 @@ def _lines(term: Term, depth: int, out: list[str]) -> None:
 
 def explanation_text(e: Explanation, source: str, intervals=None) -> str:
     out = [fill(f"{source}: state {e.state}, mode {e.mode}, K = {e.lookahead}, Eq = {format_decimal(e.eq)}")]
-    for title, found in (("chosen", e.chosen), ("runner-up (the best opportunity of another action)", e.runner_up)):
+    shown = [("chosen", e.chosen)]
+    if e.beaten is not None:
+        shown.append((f"over: {_head(e.beaten[0])}, chosen by {e.decided_by}", e.beaten))
+    if e.runner_up is None or e.runner_up != e.beaten:
+        shown.append(("runner-up (the best opportunity of another action)", e.runner_up))
+    for title, found in shown:
         if found is None:
             out.append(f"{title}: none")
             continue
         o, term = found
-        out.append(f"{title}: {_head(o)}")
+        out.append(fill(title if title.startswith("over: ") else f"{title}: {_head(o)}", indent="    "))
         _lines(term, 1, out)
     if intervals is not None:
         out.append("sensitivity (each value alone, the others fixed; exact ends, replayed by the pipeline):")

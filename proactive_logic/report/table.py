@@ -162,15 +162,39 @@ def _fit(columns: list[list[str]], available: int, keep: tuple[int, ...] = ()) -
     return widths
 
 
-BROKEN = 3
+BROKEN = 50
 """What a word broken in the middle costs when columns are fitted, in lines."""
 
 
-def _chunks(line: str) -> list[str]:
-    """Where a line may break: after a space; after an opening parenthesis or a
-    comma that no space follows (``Opp_0(gather(water_bottle),``); after a
+CUT = "\\"
+"""The mark at the end of a line where a token longer than its column was cut."""
+
+
+def _chunks(token: str) -> list[str]:
+    """Where a token too long for its column may break: after an opening parenthesis
+    or a comma that no space follows (``Opp_0(gather(water_bottle),``); after a
     hyphen between letters (``equilibrium-iff-no-opportunity``)."""
-    return [c for c in re.split(r"(?<=[ (])|(?<=,)(?! )|(?<=[a-z]-)(?=[a-z])", line) if c]
+    return [c for c in re.split(r"(?<=\()|(?<=,)(?! )|(?<=[a-z]-)(?=[a-z])", token) if c]
+
+
+def _pieces(token: str, room: int) -> tuple[list[str], int]:
+    """``token`` (a word with its trailing space) whole when it fits ``room``; else in
+    pieces at its inner breaks, a piece still too long cut with :data:`CUT`; and the cuts."""
+    if len(token.rstrip()) <= room:
+        return [token], 0
+    pieces, cuts, current = [], 0, ""
+    for chunk in _chunks(token):
+        if current and len(current) + len(chunk.rstrip()) > room and len(chunk.rstrip()) <= room:
+            pieces.append(current)
+            current = ""
+        current += chunk
+        while len(current.rstrip()) > room:          # no inner break helps: cut, and say so
+            pieces.append(current[:room - 1] + CUT)
+            current = current[room - 1:]
+            cuts += 1
+    if current:
+        pieces.append(current)
+    return pieces, cuts
 
 
 def _wrap(cell: str, width: int) -> list[str]:
@@ -178,24 +202,29 @@ def _wrap(cell: str, width: int) -> list[str]:
 
 
 def _wrapped(cell: str, width: int) -> tuple[list[str], int]:
-    """The lines of ``cell`` at ``width`` and how many words had to be broken."""
+    """The lines of ``cell`` at ``width`` and how many tokens had to be broken: a line
+    breaks between words; an atom, a word or a number that fits the column stays whole
+    (on the next line); a longer one breaks inside (:func:`_pieces`)."""
     lines: list[str] = []
     broken = 0
     indent = CONTINUED if width > 2 * len(CONTINUED) + 2 else ""
+    room = max(2, width - len(indent))
     for line in cell.split("\n"):
         if len(line) <= width:
             lines.append(line)
             continue
         current = ""
-        for chunk in _chunks(line):
-            if current.strip() and len(current) + len(chunk.rstrip()) > width:
-                lines.append(current.rstrip())
-                current = indent
-            current += chunk
-            while len(current.rstrip()) > width:  # a chunk longer than the column: broken
-                lines.append(current[:width])
-                current = indent + current[width:]
-                broken += 1
+        for token in re.split(r"(?<= )(?=[^ ])", line):
+            if len(current) + len(token.rstrip()) <= width:     # it fits where it is (the first line's full width)
+                current += token
+                continue
+            pieces, cuts = _pieces(token, room)
+            broken += cuts + (len(pieces) > 1)
+            for piece in pieces:
+                if current.strip() and len(current) + len(piece.rstrip()) > width:
+                    lines.append(current.rstrip())
+                    current = indent
+                current += piece
         if current.strip():
             lines.append(current.rstrip())
     return lines, broken

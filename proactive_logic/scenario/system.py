@@ -372,6 +372,9 @@ class ScenarioSystem:
     def clock_atom(self) -> str | None:
         return self.scenario.clock.atom if self.scenario.clock is not None else None
 
+    def time_of(self, state: Atoms) -> int | None:
+        return self.scenario.clock.time_of(state) if self.scenario.clock is not None else None
+
     @property
     def several_humans(self) -> bool:
         return self.scenario.several_humans
