@@ -23,7 +23,7 @@ from strategies import explicit_systems
 EXAMPLES = ROOT / "examples"
 
 
-@pytest.mark.parametrize("name", ["hiking", "hiking-dirty-dishes", "errand", "two-hikers", "breakfast-together",
+@pytest.mark.parametrize("name", ["hiking", "hiking-dirty-dishes", "errand", "two-hikers", "breakfast-together", "cooking",
                                   "medication"])
 def test_every_choice_at_every_named_state_and_mode_is_derived(name):
     loaded = load(EXAMPLES / name)

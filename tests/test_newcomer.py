@@ -181,7 +181,7 @@ def test_builtin_examples_by_name_and_a_path_wins(tmp_path, monkeypatch, capsys)
         assert main(argv) == 0, argv
     capsys.readouterr()
     assert main(["opps", "nowhere"]) == 2
-    assert "nor a built-in example of that name (breakfast, breakfast-together, errand, hiking" in capsys.readouterr().err
+    assert "nor a built-in example of that name (breakfast, breakfast-together, cooking, errand, hiking" in capsys.readouterr().err
     mine = tmp_path / "hiking"  # a directory of that name here: the path wins
     mine.mkdir()
     assert main(["opps", "hiking", "--state", "s0"]) == 2

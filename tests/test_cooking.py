@@ -1,0 +1,30 @@
+"""The kitchen case of issue 31 (examples/cooking): the answers read right."""
+
+from __future__ import annotations
+
+import json
+
+from proactive_logic import api
+from proactive_logic.cli import main
+
+
+def test_every_expectation_of_its_properties_holds(capsys):
+    assert main(["check", "cooking", "--all", "--json"]) == 0
+    document = json.loads(capsys.readouterr().out)
+    assert document["all_as_expected"]
+
+
+def test_the_natural_name_of_the_robots_action_is_the_one_it_did():
+    # EqM records the scheme turn_off; the PDDL action is turn_off_stove: either name means it
+    by_pddl = api.check("cooking", "G ((water_boiling & stove_on & !soup_ready) -> did(turn_off_stove))", "eqm")
+    by_scheme = api.check("cooking", "G ((water_boiling & stove_on & !soup_ready) -> did(turn_off))", "eqm")
+    assert by_pddl.holds and by_scheme.holds
+
+
+def test_explain_shows_the_tie_that_defers_turning_the_stove_off(capsys):
+    x = api.explain("cooking", "stove-on", mode="eqm")
+    chosen, beaten = x.chosen[0], x.beaten[0]
+    assert (chosen.action, chosen.kind, chosen.k) == ("turn_off", 3, 1) and beaten.action == "turn_off"
+    assert chosen.degree == beaten.degree and x.decided_by.startswith("a tie in degree (0.7), broken by the lower type")
+    assert main(["explain", "cooking", "--state", "stove-on", "--mode", "eqm"]) == 0
+    assert "over: Opp_4(turn_off, s, 1) = 0.7 [eqm], chosen by a tie" in " ".join(capsys.readouterr().out.split())
