@@ -71,6 +71,12 @@ def test_the_loop_exploration_shows_states_and_plans(tmp_path):
                      r"checked\s+by\s+clingo\s+in\s+[\d.]+\s+s", out), out
 
 
+@pytest.mark.long   # the whole of hiking's 59,905 states (5 s)
+def test_export_shows_how_far_its_exploration_is(tmp_path):
+    code, _, terminal = in_a_terminal(["export", "hiking", "-o", "h.json"], tmp_path)
+    assert code == 0 and re.search(r"the reachable states: [\d,]+ explored of [\d,]+ found", terminal), terminal
+
+
 def test_no_bar_without_a_terminal(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "proactive_logic", "run", "--mode", "eqm"], cwd=tmp_path,
                           capture_output=True, text=True, env={**os.environ, "PROACTIVE_PROGRESS_DELAY": "0"})

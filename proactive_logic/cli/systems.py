@@ -110,7 +110,8 @@ def cmd_export(args: argparse.Namespace) -> int:
         else:
             progress.working_on(f"the states reachable from {count(len(roots), 'state')} of the scenario")
             try:
-                exported = reachable_system(system, roots, lookahead, names, max_states)
+                exported = reachable_system(system, roots, lookahead, names, max_states, lambda done, found: (
+                    progress.working_on(f"the reachable states: {done:,} explored of {found:,} found")))
             except TooManyStates as error:
                 raise InputError(loaded.source, None, f"{error.problem}, past the export's limit: export the part EqM "
                                                       f"needs at some states with --slice [--state S], or raise the "

@@ -16,7 +16,7 @@ from __future__ import annotations
 import gc
 from contextlib import contextmanager
 from dataclasses import dataclass, field
-from typing import Hashable, Iterable, Iterator, Mapping
+from typing import Callable, Hashable, Iterable, Iterator, Mapping
 
 from ..errors import ModelError
 from .conventions import MAX_LOOKAHEAD
@@ -254,11 +254,12 @@ def paused_gc() -> Iterator[None]:
             gc.enable()
 
 
-def _explore(system: DynamicSystem, roots: Iterable, max_states: int) -> tuple[list, dict, dict]:
+def _explore(system: DynamicSystem, roots: Iterable, max_states: int,
+             on_progress: Callable[[int, int], None] | None = None) -> tuple[list, dict, dict]:
     """Every state reachable from ``roots`` by the free-run and every action,
     in the order found, with the edges met (each result computed once, each
     state kept once); :class:`TooManyStates` as soon as there are more than
-    ``max_states``."""
+    ``max_states``.  ``on_progress(done, found)`` is told every 1,000 states."""
     order = list(dict.fromkeys(roots))
     seen = {s: s for s in order}   # each state as first met: equal sets found again are not kept
     actions = system.actions
@@ -281,6 +282,8 @@ def _explore(system: DynamicSystem, roots: Iterable, max_states: int) -> tuple[l
     while i < len(order):
         s = order[i]
         i += 1
+        if on_progress is not None and i % 1000 == 0:
+            on_progress(i, len(order))
         free_edges[s] = kept(system.successors(s))
         for a in actions:
             res = system.results(a, s)
@@ -310,7 +313,8 @@ def reachable_names(system: DynamicSystem, roots: Iterable, names: dict,
 
 
 def reachable_system(system: DynamicSystem, roots: Iterable, lookahead: int, names: dict | None = None,
-                     max_states: int = MAX_EXPORT_STATES) -> ExplicitSystem:
+                     max_states: int = MAX_EXPORT_STATES,
+                     on_progress: Callable[[int, int], None] | None = None) -> ExplicitSystem:
     """The whole part of ``system`` reachable from ``roots`` by the free-run and
     every action, each state listed whole (its successors, the results of
     every action applicable there): every question about one of its states
@@ -321,7 +325,7 @@ def reachable_system(system: DynamicSystem, roots: Iterable, lookahead: int, nam
     on what is asked of it.  :class:`TooManyStates` past ``max_states`` states,
     before anything is built."""
     with paused_gc():
-        found, free_edges, action_edges = _explore(system, roots, max_states)
+        found, free_edges, action_edges = _explore(system, roots, max_states, on_progress)
         ordered, names = _whole_names(system, found, dict(names or {}))
         return ExplicitSystem(**_listed(system, names, ordered, free_edges, action_edges), lookahead=lookahead)
 

@@ -53,10 +53,21 @@ def any_legend(shown: str) -> str:
     return "; ".join(f"{n}(any): every instance of {n} alike" for n in names)
 
 
+def help_legend(shown: str) -> str:
+    """The early mode's ``hirr(goal)``: what it stands for, told with the goals the table shows."""
+    goals = sorted(set(re.findall(r"hirr\(\s*([^),\s]+)\s*\)", shown)))
+    if not goals:
+        return ""
+    return (f"{', '.join(f'hirr({g})' for g in goals)}: the early mode's help with the recognised plan "
+            f"({', '.join(goals)}), the robot taking over or telling the plan's step k steps ahead, on the "
+            f"intention-aware system (its opportunities in the HIRR column, the schemes' in EqM's; "
+            f"docs/early-integration.md)")
+
+
 def _legend(system: DynamicSystem, states, rows: list[list[str]], intention: bool) -> tuple[str, ...]:
     """The legend of the notation the ``rows`` use (and only that), told with what they show."""
     shown = "\n".join(cell for row in rows for cell in row)
-    return (opp_legend(shown), any_legend(shown),
+    return (opp_legend(shown), any_legend(shown), help_legend(shown),
             INTENTION_LEGEND if intention and f"\n{NO_INTENTION}\n" in f"\n{shown}\n" else "",
             DEAD_END_LEGEND if any(dead_end(system, s) for s in states) else "")
 
