@@ -28,3 +28,18 @@ def test_explain_shows_the_tie_that_defers_turning_the_stove_off(capsys):
     assert chosen.degree == beaten.degree and x.decided_by.startswith("a tie in degree (0.7), broken by the lower type")
     assert main(["explain", "cooking", "--state", "stove-on", "--mode", "eqm"]) == 0
     assert "over: Opp_4(turn_off, s, 1) = 0.7 [eqm], chosen by a tie" in " ".join(capsys.readouterr().out.split())
+
+
+def test_a_goal_only_the_free_run_reaches_is_said_in_one_line(tmp_path, capsys):
+    """HIRR's planner does not see the free-run: water boiling is the stove's doing."""
+    import shutil
+
+    from conftest import ROOT
+
+    shutil.copytree(ROOT / "examples" / "cooking", tmp_path / "tea")
+    toml = tmp_path / "tea" / "scenario.toml"
+    toml.write_text(toml.read_text().replace('soup = ["soup_ready"]', 'soup = ["soup_ready"]\ntea = ["water_boiling"]'))
+    assert main(["run", str(tmp_path / "tea"), "--mode", "hirr"]) == 0
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "goal tea needs water_boiling, which only the free-run makes (water_boils)" in err
+    assert main(["run", "cooking", "--mode", "hirr"]) == 0 and capsys.readouterr().err == ""

@@ -21,8 +21,8 @@ from ..report.loop import counterexample_table, trace_json, verdict_json, verdic
 from ..report.table import fill, render, with_legend
 from ..report.table import verdict as as_expected
 from ..scenario.loading import Loaded, load
-from ..vocabulary import count
-from .common import answer, hint_path, shown, source_of, conventions_of, with_settings, engine_of, pipeline_of, print_json, start_of, write_output
+from ..vocabulary import PolicyName, count
+from .common import answer, hint_path, note_free_run_only_goals, shown, source_of, conventions_of, with_settings, engine_of, pipeline_of, print_json, start_of, write_output
 
 
 @dataclass(frozen=True)
@@ -63,6 +63,8 @@ def cmd_check(args: argparse.Namespace) -> int:
     if args.property is not None and args.policy is None:
         raise InputError(None, "--policy", "give the policy whose loop --property is checked on")
     loops = Loops(loaded, args)
+    if args.all or (args.policy is not None and Policy(PolicyName(args.policy), 0).uses_hirr):
+        note_free_run_only_goals(loaded)
     if args.property is not None:
         return _check_one(loaded, loops, args)
     return _check_all(loaded, loops, args)

@@ -27,7 +27,7 @@ from ..scenario.loading import load, load_scenario
 from ..verify.crosscheck import crosscheck_loaded
 from ..verify.reproduce import TABLES, reproduce
 from ..vocabulary import AspEncoding, EngineName, Mode, PictureFormat, count, words
-from .common import answer, hint_path, incomplete, source_of, conventions_of, with_settings, lookahead_of, pipeline_of, print_json, start_of, write_output
+from .common import answer, hint_path, incomplete, note_free_run_only_goals, source_of, conventions_of, with_settings, lookahead_of, pipeline_of, print_json, start_of, write_output
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -38,6 +38,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     pipeline = pipeline_of(loaded, args)
     modes = [args.mode] if args.mode else list(PAPER_MODES)
     runs = [(mode, scenario.run(args.run, mode)) for mode in modes]
+    if any(mode != Mode.EQM for mode in modes):
+        note_free_run_only_goals(loaded)
     decided = []
     with Progress(sum(len(run.states) for _, run in runs), "run") as progress:
         for mode, run in runs:

@@ -125,3 +125,13 @@ def answer(args: argparse.Namespace, document: dict, text: Callable[[], list[str
         for line in text():
             print(line)
     return ExitCode.OK if ok else ExitCode.NEGATIVE
+
+
+def note_free_run_only_goals(loaded: Loaded) -> None:
+    """One line on standard error for each goal HIRR cannot plan for because only the
+    free-run makes one of its atoms (:mod:`~proactive_logic.scenario.goal_reach`)."""
+    from ..scenario.goal_reach import free_run_only
+
+    if loaded.scenario is not None:
+        for found in free_run_only(loaded.scenario):
+            print(one_line(f"note: {found.text()}"), file=sys.stderr)
