@@ -237,7 +237,8 @@ def draw(system, run: str | None = None, format: str = "svg", lookahead: int | N
     answer, its heatmap (``sweep --picture``): SVG, PNG or DOT bytes."""
     from .sweeps.cells import Sweep
     from .picture.draw import render
-    from .picture.scene import build_scene, run_overlay
+    from .picture.overlays import run_overlay
+    from .picture.scene import build_scene
 
     if isinstance(system, Sweep):
         from .picture.heatmap import heatmap

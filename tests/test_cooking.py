@@ -43,3 +43,30 @@ def test_a_goal_only_the_free_run_reaches_is_said_in_one_line(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "goal tea needs water_boiling, which only the free-run makes (water_boils)" in err
     assert main(["run", "cooking", "--mode", "hirr"]) == 0 and capsys.readouterr().err == ""
+
+
+def test_pictures_that_scale(tmp_path, capsys):
+    """--depth, --around, --only-trace and the default cap (issue 31 item 4)."""
+    from proactive_logic.picture.overlays import trace_overlay
+    from proactive_logic.picture.scene import build_scene
+    from proactive_logic.scenario.loading import load
+
+    cooking = load("cooking")
+    system, start = cooking.system, cooking.state("start")
+    whole = build_scene(system, start, "t")
+    near = build_scene(system, start, "t", depth_limit=1)
+    assert len(near.nodes) == 3 < len(whole.nodes) and not near.dead_ends      # cut short, not dead ends
+    capped = build_scene(system, start, "t", drawn=6)
+    assert len(capped.nodes) == 6 and f"(6 of {len(whole.nodes)} states drawn" in capped.title
+    trace = tmp_path / "t.json"
+    assert main(["check", "cooking", "--policy", "eqm", "--state", "stove-on", "--property",
+                 "G (stove_on -> did(turn_off))", "--trace-out", str(trace)]) == 1
+    overlay, title = trace_overlay(str(trace), system)
+    alone = build_scene(system, overlay[0].state, "t", overlay, title, only_overlay=True)
+    framed = {n.key for n in alone.nodes if n.overlaid}
+    assert framed == {s for step in overlay for s in (step.state, step.next) if s is not None}
+    assert len(alone.nodes) == len({s for step in overlay for s in (step.state, step.outcome, step.next) if s})
+    capsys.readouterr()
+    assert main(["graph", "cooking", "--around", "boiling", "--depth", "1", "-o", str(tmp_path / "a.svg")]) == 0
+    assert main(["graph", "cooking", "--only-trace", "-o", str(tmp_path / "b.svg")]) == 2
+    assert "--only-trace: works with --run or --trace" in capsys.readouterr().err

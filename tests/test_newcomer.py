@@ -297,7 +297,8 @@ def test_check_all_shows_each_checks_phase(tmp_path):
 
 
 def test_a_trace_and_its_picture_call_unnamed_states_alike(tmp_path, capsys, monkeypatch):
-    from proactive_logic.picture.scene import build_scene, trace_overlay
+    from proactive_logic.picture.overlays import trace_overlay
+    from proactive_logic.picture.scene import build_scene
     from proactive_logic.scenario.loading import load
 
     monkeypatch.setenv("COLUMNS", "250")

@@ -15,7 +15,8 @@ import pytest
 from conftest import ROOT
 from proactive_logic.cli import main
 from proactive_logic.picture import dot, draw
-from proactive_logic.picture.scene import build_scene, run_overlay
+from proactive_logic.picture.overlays import run_overlay
+from proactive_logic.picture.scene import build_scene
 
 SVG_NS = "{http://www.w3.org/2000/svg}"
 PAGE_PT = (453, 518)          # 6.3 to 7.2 in: 16 to 18 cm

@@ -13,7 +13,7 @@ from .options import (
     planner_options, positive_at_most, rational, scenario_argument, seconds, set_option, solver_timeout_option, start_option,
     subcommand, system_argument, cluster_options, command,
 )
-from ..limits import DEFAULT_DEADLINE, MAX_CHECKS_LIMIT, MAX_EXPORT_LIMIT, MAX_PROVE_LOOKAHEAD, MAX_PROVE_STATES
+from ..limits import MAX_DRAWN_LIMIT, DEFAULT_DEADLINE, MAX_CHECKS_LIMIT, MAX_EXPORT_LIMIT, MAX_PROVE_LOOKAHEAD, MAX_PROVE_STATES
 
 bounded_states = positive_at_most(MAX_PROVE_STATES, "a query grows as the states squared times K")
 
@@ -165,6 +165,14 @@ def _graph(sub) -> None:
     p.add_argument("--format", choices=tuple(PictureFormat), help="default: from the file name")
     p.add_argument("--run", metavar="LABEL", help="draw this observed run over the free-run")
     p.add_argument("--trace", metavar="FILE", help="draw this trace (proactive check --trace-out) over the free-run")
+    p.add_argument("--around", metavar="S", help="draw the free-run around the state S (with --depth: N steps of it)")
+    p.add_argument("--depth", type=positive_at_most(MAX_LENGTH), metavar="N",
+                   help="follow the free-run at most N steps from the start (or from --around)")
+    p.add_argument("--only-trace", action="store_true",
+                   help="with --run or --trace: draw only the states of the run or trace, not the free-run around them")
+    p.add_argument("--max-drawn", type=positive_at_most(MAX_DRAWN_LIMIT), default=None, metavar="N",
+                   help="past N states (default 40) draw those nearest the start and the run, and say how many "
+                        "were left out")
     start_option(p)
     lookahead_option(p)
     engine_options(p, argparse.SUPPRESS, show_encoding=False)

@@ -177,7 +177,8 @@ def cmd_crosscheck(args: argparse.Namespace) -> int:
 
 def cmd_graph(args: argparse.Namespace) -> int:
     from ..picture.draw import render as draw
-    from ..picture.scene import build_scene, run_overlay, trace_overlay
+    from ..picture.overlays import run_overlay, trace_overlay
+    from ..picture.scene import DRAWN, build_scene
 
     fmt = args.format or Path(args.output).suffix.lstrip(".").lower()
     if fmt not in tuple(PictureFormat):
@@ -187,6 +188,10 @@ def cmd_graph(args: argparse.Namespace) -> int:
         raise InputError(None, "--trace", "draw either an observed run (--run) or a trace (--trace), not both")
     if args.state and (args.run or args.trace):
         raise InputError(None, "--state", "a run or a trace starts where it starts; --state is for the free-run alone")
+    if args.around and (args.run or args.trace or args.state):
+        raise InputError(None, "--around", "draws the free-run around one state: not with --run, --trace or --state")
+    if args.only_trace and not (args.run or args.trace):
+        raise InputError(None, "--only-trace", "works with --run or --trace")
     loaded = load(args.system if args.system is not None else builtin_scenario())
     if isinstance(loaded.system, ExplicitSlice) and any(loaded.system.slice.cut_free_run(n) for n in loaded.system.slice.cut):
         raise InputError(loaded.source, None, "a slice (proactive export --slice) leaves out the free-run of some "
@@ -215,11 +220,15 @@ def cmd_graph(args: argparse.Namespace) -> int:
         overlay, overlay_title = trace_overlay(args.trace, system)
         title = f"{name}: counterexample trace"
     else:
-        title = f"{name}: the free-run from {start_of(loaded, args)}"
-    start = overlay[0].state if overlay else loaded.state(start_of(loaded, args))
+        first = args.around or start_of(loaded, args)
+        steps = "" if args.depth is None else f", {args.depth} step{'s' if args.depth != 1 else ''}"
+        title = f"{name}: the free-run {'around' if args.around else 'from'} {first}{steps}"
+    start = overlay[0].state if overlay else loaded.state(args.around or start_of(loaded, args))
     with Progress(2, "graph") as progress:
         progress.working_on("laying out the states")
-        scene = build_scene(system, start, title, overlay, overlay_title)
+        scene = build_scene(system, start, title, overlay, overlay_title, depth_limit=args.depth,
+                            only_overlay=args.only_trace,
+                            drawn=args.max_drawn if args.max_drawn is not None else DRAWN)
         progress.advance(note=f"drawing {count(len(scene.nodes), 'state')} as {fmt}")
         picture = draw(scene, fmt)
     write_atomically(args.output, picture)
