@@ -73,8 +73,7 @@ LONG = (
     "tests/test_sweep.py::test_a_signal_stops_the_cluster_at_once[15-143-terminated]",
     "tests/test_signals.py::test_prove_ends_promptly_inside_the_solvers[15-143]",
     "tests/test_signals.py::test_recognize_ends_promptly_and_kills_the_planner[15-143]",
-    # no line wider than the terminal: 80 columns by default, 100 and 120 as well in the long profile
-    "tests/test_newcomer.py::test_no_line_is_wider_than_the_terminal[100-",
+    # no line wider than the terminal: 80 and 100 columns by default, 120 as well in the long profile
     "tests/test_newcomer.py::test_no_line_is_wider_than_the_terminal[120-",
     # the whole of hiking's 59,905 states written (5 s): a slice or a small system by default
     "tests/test_contracts.py::test_a_closed_pipe_is_one_line_and_exit_2",

@@ -93,15 +93,26 @@ def test_no_bar_without_a_terminal(tmp_path):
     (["crosscheck", "hiking", "--engines", "reference,vector"], 0),
     (["opps", "hiking", "--all-states"], 0),
     (["scenarios"], 0),
+    (["explain", "hiking", "--state", "s2.0"], 0),
+    (["explain", "cooking", "--state", "stove-on", "--mode", "eqm", "--sensitivity"], 0),
+    (["run", "cooking"], 0),
+    (["check", "cooking", "--all"], 0),
+    (["check", "cooking", "--policy", "eqm", "--state", "stove-on", "--property", "G (stove_on -> did(turn_off))"], 1),
+    (["synthesize", "hiking", "--policy", "eqm", "--property", "G (des >= 1/10 | did(warn))", "--vary", "dirty_dishes"], 1),
+    (["synthesize", "hiking", "--policy", "integrated", "--property", "G (dishes_dirty & intends(hiking) -> did(clean))",
+      "--vary", "dirty_dishes"], 0),
+    (["recognize", "--domain", "breakfast/domain.pddl", "--problem", "breakfast/problem.pddl",
+      "--goals", "breakfast/goals.txt"], 0),
+    (["run", "hiking", "--mode", "early"], 0),
 ])
 @pytest.mark.parametrize("columns", [80, 100, 120])
-def test_no_line_is_wider_than_the_terminal(argv, code, columns, tmp_path):
-    temporary = tmp_path.parent / f"{tmp_path.name}-tmp"  # where prove's own directory goes
-    temporary.mkdir()
-    proc = subprocess.run([sys.executable, "-m", "proactive_logic", *argv], cwd=tmp_path, capture_output=True,
-                          text=True, env={**os.environ, "COLUMNS": str(columns), "TMPDIR": str(temporary)})
-    assert proc.returncode == code, proc.stderr
-    wide = [line for line in (proc.stdout + proc.stderr).splitlines() if len(line) > columns]
+def test_no_line_is_wider_than_the_terminal(argv, code, columns, tmp_path, monkeypatch, capsys):
+    """Every command's output, in this process (``COLUMNS`` read as a terminal's width)."""
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("COLUMNS", str(columns))
+    assert main(argv) == code
+    captured = capsys.readouterr()
+    wide = [line for line in (captured.out + captured.err).splitlines() if len(line) > columns]
     assert not wide, wide
     assert not (tmp_path / "proofs-out").exists() and not any(tmp_path.iterdir())
 

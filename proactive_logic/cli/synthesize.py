@@ -30,7 +30,7 @@ from ..synthesis.synthesizer import Synthesis, Synthesizer
 from ..ltlf.syntax import parse
 from ..pipeline.decision import Pipeline
 from ..progress import Progress
-from ..report.table import fill
+from ..report.table import fill, terminal_width
 from ..scenario.loading import load_scenario
 from ..scenario.values import parameter, shown_value, value_range
 from ..vocabulary import Checker, count
@@ -179,8 +179,9 @@ def synthesis_text(result: Synthesis, document: dict, source: str) -> str:
     if result.witness is None:
         lines.append(fill(f"undecided: {result.region_note}"))
         return "\n".join(lines)
-    lines.append("witness: " + ", ".join(f"{k} = {v}" for k, v in document["witness"].items())
-                 + f" (re-checked: {document['witness_check']['command']})")
+    lines.append(fill("witness: " + ", ".join(f"{k} = {v}" for k, v in document["witness"].items())
+                      + ", re-checked by:"))
+    lines.append(shell_lines(document["witness_check"]["command"], terminal_width(), "    "))
     region = document["region"]
     if region["boxes"] is not None:
         lines.append(f"the property holds exactly for ({checks}):")
@@ -194,4 +195,18 @@ def synthesis_text(result: Synthesis, document: dict, source: str) -> str:
             lines.append("  " + (" and ".join(cell["constraints"]) or "everywhere in the ranges"))
     if result.status == "incomplete":
         lines.append(fill(f"incomplete: {result.region_note}"))
+    return "\n".join(lines)
+
+
+def shell_lines(command: str, width: int, indent: str) -> str:
+    """A shell command fitted to ``width``: broken between its words with `` \\``
+    continuations, so that it still runs when copied as it is shown."""
+    words = shlex.split(command)
+    lines, current = [], indent
+    for word in (shlex.quote(w) for w in words):
+        if current.strip() and len(current) + 1 + len(word) + 2 > width:
+            lines.append(current + " \\")
+            current = indent + "  "
+        current += ("" if not current.strip() else " ") + word
+    lines.append(current)
     return "\n".join(lines)

@@ -91,6 +91,6 @@ def explanation_text(e: Explanation, source: str, intervals=None) -> str:
         out.append(fill(title if title.startswith("over: ") else f"{title}: {_head(o)}", indent="    "))
         _lines(term, 1, out)
     if intervals is not None:
-        out.append("sensitivity (each value alone, the others fixed; exact ends, replayed by the pipeline):")
+        out.append(fill("sensitivity (each value alone, the others fixed; exact ends, replayed by the pipeline):"))
         out.extend(fill(interval_line(i), indent="    ") for i in intervals)
     return "\n".join(out)
