@@ -45,14 +45,14 @@ def spread(values: list[float]) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeat", type=int, default=3)
-    parser.add_argument("--steps", type=int, default=40, help="dirty_dishes=0..1/STEPS (default 40: 164 cells)")
+    parser.add_argument("--steps", type=int, default=40, help="dirty_dishes=0..1:STEPS (default 40: 164 cells)")
     parser.add_argument("--workers", default="1,2")
     args = parser.parse_args()
     loaded = load(ROOT / "examples" / "hiking")
     source = loaded.scenario.file
     grids = [("one cell", None, ["K=2"]),
-             ("run, integrated", None, [f"dirty_dishes=0..1/{args.steps}", "K=0..3"]),
-             ("check, integrated", WARNED, [f"dirty_dishes=0..1/{args.steps}", "K=0..3"])]
+             ("run, integrated", None, [f"dirty_dishes=0..1:{args.steps}", "K=0..3"]),
+             ("check, integrated", WARNED, [f"dirty_dishes=0..1:{args.steps}", "K=0..3"])]
     busy = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"hiking; {os.cpu_count()} cores, load {busy:.1f} at the start; medians of {args.repeat} runs, "
           f"(min-max) in s; ratio: to the baseline")

@@ -70,3 +70,9 @@ def test_pictures_that_scale(tmp_path, capsys):
     assert main(["graph", "cooking", "--around", "boiling", "--depth", "1", "-o", str(tmp_path / "a.svg")]) == 0
     assert main(["graph", "cooking", "--only-trace", "-o", str(tmp_path / "b.svg")]) == 2
     assert "--only-trace: works with --run or --trace" in capsys.readouterr().err
+
+
+def test_a_takeover_of_a_schemes_action_is_said_in_the_schemes_words(capsys, monkeypatch):
+    monkeypatch.setenv("COLUMNS", "200")
+    assert main(["run", "cooking", "--mode", "hirr"]) == 0
+    assert "| hand the person the knife now" in capsys.readouterr().out   # take(knife) is the scheme hand's action

@@ -21,6 +21,10 @@ from .decision import Decision
 def decision_activity(system: DynamicSystem, decision: Decision, o: Opportunity) -> str:
     proposal = decision.proposal_for(o)
     if proposal is not None and o.acts_in == 0:
+        # a takeover of an action a scheme of the robot's also is: in the scheme's words
+        schemes = sorted(a for a in system.same_action(proposal.robot_action) if a in system.actions)
+        if schemes and not proposal.communication and proposal.human is None:
+            return f"{system.describe(schemes[0])} now"
         return proposal.activity()
     if proposal is not None:            # the early mode's help with a later step of the plan
         whom = "" if o.human is None else " for " + " and ".join(o.human.split(COLLECTIVE))
