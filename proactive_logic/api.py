@@ -23,8 +23,8 @@ from typing import Mapping, Sequence, cast
 
 from .engines.protocol import make_engine
 from .errors import InputError
-from .hirr.files import DEFAULT_DEADLINE, recognize_files
-from .hirr.planner import DEFAULT_PLANNER, DEFAULT_TIMEOUT
+from .hirr.files import recognize_files
+from .limits import DEFAULT_DEADLINE, DEFAULT_PLANNER, DEFAULT_TIMEOUT
 from .loop.check import Verdict, check_vocabulary, mentions_intention
 from .loop.check import check as check_loop
 from .loop.closed_loop import Policy, loop_of

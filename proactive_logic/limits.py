@@ -28,8 +28,8 @@ MAX_WORKERS = 64
 """``sweep --workers``, ``prove --workers``: each is a process of its own."""
 MAX_EXPORT_LIMIT = 10_000_000
 """``export --max-states``: about 10 KB of memory a state while the system is built."""
-MAX_DRAWN_LIMIT = 400
-"""``graph --max-drawn``: a picture of more states is not read (and the layout grows as their square)."""
+MAX_PICTURE_STATES = 400
+"""``graph``: the most states the free-run may reach to be drawn at all, and ``--max-drawn``'s bound."""
 MAX_CHECKS_LIMIT = 100_000
 """``synthesize --max-checks``."""
 MAX_SENSITIVITY_LOOKAHEAD = 100

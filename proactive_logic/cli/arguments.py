@@ -13,7 +13,7 @@ from .options import (
     planner_options, positive_at_most, rational, scenario_argument, seconds, set_option, solver_timeout_option, start_option,
     subcommand, system_argument, cluster_options, command,
 )
-from ..limits import MAX_DRAWN_LIMIT, DEFAULT_DEADLINE, MAX_CHECKS_LIMIT, MAX_EXPORT_LIMIT, MAX_PROVE_LOOKAHEAD, MAX_PROVE_STATES
+from ..limits import MAX_PICTURE_STATES, DEFAULT_DEADLINE, MAX_CHECKS_LIMIT, MAX_EXPORT_LIMIT, MAX_PROVE_LOOKAHEAD, MAX_PROVE_STATES
 
 bounded_states = positive_at_most(MAX_PROVE_STATES, "a query grows as the states squared times K")
 
@@ -170,7 +170,7 @@ def _graph(sub) -> None:
                    help="follow the free-run at most N steps from the start (or from --around)")
     p.add_argument("--only-trace", action="store_true",
                    help="with --run or --trace: draw only the states of the run or trace, not the free-run around them")
-    p.add_argument("--max-drawn", type=positive_at_most(MAX_DRAWN_LIMIT), default=None, metavar="N",
+    p.add_argument("--max-drawn", type=positive_at_most(MAX_PICTURE_STATES), default=None, metavar="N",
                    help="past N states (default 40) draw those nearest the start and the run, and say how many "
                         "were left out")
     start_option(p)

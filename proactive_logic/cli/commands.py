@@ -27,7 +27,7 @@ from ..scenario.loading import load, load_scenario
 from ..verify.crosscheck import crosscheck_loaded
 from ..verify.reproduce import TABLES, reproduce
 from ..vocabulary import AspEncoding, EngineName, Mode, PictureFormat, count, words
-from .common import answer, hint_path, incomplete, note_free_run_only_goals, source_of, conventions_of, with_settings, lookahead_of, pipeline_of, print_json, start_of, write_output
+from .common import answer, hint_path, incomplete, note_free_run_only_goals, settings_text, source_of, conventions_of, with_settings, lookahead_of, pipeline_of, print_json, start_of, write_output
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -57,8 +57,7 @@ def cmd_run(args: argparse.Namespace) -> int:
                 {"scenario": scenario.name, "mode": mode, "steps": [step_json(loaded.system, l, d) for l, d in steps]}
             )
         else:
-            settings = "".join(f", --set {s}" for s in args.set)
-            print(fill(f"{scenario.name}{settings}: mode {mode}, run {run.label}, {lookahead_words(scenario, mode, lookahead)}"))
+            print(fill(f"{scenario.name}{settings_text(args.set)}: mode {mode}, run {run.label}, {lookahead_words(scenario, mode, lookahead)}"))
             print(decision_table(loaded, steps))
             print()
     if args.json:

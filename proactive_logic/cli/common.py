@@ -81,7 +81,12 @@ def shown(given: str | None, path: str | Path, scenario=None, settings: Sequence
         text = f"{scenario.name} ({path})"
     else:
         text = str(path)
-    return text + "".join(f", --set {s}" for s in settings)
+    return text + settings_text(settings)
+
+
+def settings_text(settings: Sequence[str]) -> str:
+    """``, --set NAME=VALUE`` for each setting in force (empty without)."""
+    return "".join(f", --set {s}" for s in settings)
 
 
 def source_of(args: argparse.Namespace, loaded: Loaded, given: str | None) -> str:

@@ -1,4 +1,4 @@
-"""``proactive sweep`` and ``prove --sweep``: cells on Dask (docs/sweep.md).
+"""``proactive sweep``: cells on Dask (docs/sweep.md; ``prove --sweep`` is :mod:`proactive_logic.sweeps.proofs`).
 
 The command checks everything it can before a cluster starts -- the grid,
 the policy, the formula's vocabulary, the run and the state, the output
@@ -135,6 +135,3 @@ def text_table(answer: Sweep) -> str:
     head = fill(f"{answer.scenario}: {what}; {count(len(answer.cells), 'cell')}, "
                 f"{count(len(answer.failed), 'failed', 'failed')}, {count(answer.workers, 'worker')}")
     return head + "\n" + render(headers, rows, keep=tuple(range(len(names))))
-
-
-# -- prove --sweep ---------------------------------------------------------------------------

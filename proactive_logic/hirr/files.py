@@ -38,7 +38,7 @@ from .anytime import Deadline
 from .heuristic_recognition import heuristic_recognition
 from .posterior import cost_difference_recognition
 from .recognition import recognize
-from ..limits import DEFAULT_DEADLINE  # noqa: F401 (its home is limits.py)
+from ..limits import DEFAULT_DEADLINE
 
 _TOKEN = re.compile(r"\(|\)|[^\s()]+")
 _COMMAS = re.compile(r"\)\s*,\s*\(")

@@ -50,7 +50,7 @@ from .atom_text import parse_atom
 from .grounded import GroundTask, PlanAnswer, UngroundedAtom, ground_task
 from .relevance import Targets
 from .search import optimal_plan
-from ..limits import DEFAULT_PLANNER, DEFAULT_TIMEOUT  # noqa: F401 (their home is limits.py)
+from ..limits import DEFAULT_PLANNER, DEFAULT_TIMEOUT
 
 IN_PROCESS = PlannerName.IN_PROCESS
 FAST_DOWNWARD = PlannerName.FAST_DOWNWARD

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from fractions import Fraction
 from typing import Hashable, Mapping, Protocol, TypeAlias, TypeVar, runtime_checkable
 
@@ -229,8 +230,13 @@ class ExplicitSystem:
     def describe(self, action: ActionName) -> str:
         return action
 
+    @cached_property
+    def _known_atoms(self) -> frozenset[Atom]:
+        """Every atom some state has: read once (a trace or a formula asks per atom)."""
+        return frozenset().union(*(s.atoms for s in self.states.values()))
+
     def atom_problem(self, atom: Atom) -> str | None:
-        known = set().union(*(s.atoms for s in self.states.values()))
+        known = self._known_atoms
         if atom in known:
             return None
         sample = ", ".join(sorted(known)[:8]) or "none"

@@ -19,11 +19,11 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from ..errors import InputError
+from ..limits import MAX_PICTURE_STATES as MAX_STATES  # graph --max-drawn is bounded by it too
 from ..model.atoms import family
 from ..model.naming import name_unnamed
 from ..model.system import DynamicSystem, StateKey
 
-MAX_STATES = 400
 DRAWN = 40
 """Past this many states a picture draws the part nearest its start (and the whole run
 or trace drawn over it) and says how many it left out (``graph --max-drawn``)."""
@@ -144,8 +144,9 @@ def build_scene(system: DynamicSystem, start: StateKey, title: str, overlay: lis
             depth.setdefault(step.next, base + 1)
             edges.append(Edge(step.outcome, step.next, "overlay", "" if step.outcome != step.state else step.label,
                               step.heeded if step.outcome == step.state else None))
-    explore([x for step in overlay for x in (step.state, step.outcome, step.next) if x is not None])
-    on_overlay = {x for step in overlay for x in (step.state, step.outcome, step.next) if x is not None}
+    on_overlay = list(dict.fromkeys(x for step in overlay for x in (step.state, step.outcome, step.next)
+                                    if x is not None))   # in the overlay's order: the layout does not depend on hashing
+    explore(on_overlay)
     left_out = 0
     if len(depth) > drawn:   # the nearest states to the start, and the whole overlay
         kept = set(on_overlay)
@@ -168,9 +169,7 @@ def build_scene(system: DynamicSystem, start: StateKey, title: str, overlay: lis
     common = frozenset.intersection(*(frozenset(system.atoms(s)) for s in states))
     for s in states:
         if s not in names:
-            own = getattr(system, "name_of", lambda _: None)(s)
-            if own is None and not hasattr(system, "name_of"):
-                own = system.label(s)
+            own = system.name_of(s)
             if own is not None:
                 names[s] = own
     names = name_unnamed(states, system.atoms, names)  # the rest: u1, u2, ... as tables and exports call them
@@ -210,6 +209,7 @@ def build_scene(system: DynamicSystem, start: StateKey, title: str, overlay: lis
     unique = list(dict.fromkeys(edges))
     overlay_pairs = {(e.source, e.target) for e in unique if e.kind != "free"}
     shown = [e for e in unique if e.kind != "free" or (e.source, e.target) not in overlay_pairs]
-    cut = frozenset(s for s in depth if any(t not in depth for t in system.successors(s))
-                    or (system.successors(s) and not any(e.source == s for e in shown)))
+    sources = {e.source for e in shown}
+    cut = frozenset(s for s in depth for successors in (system.successors(s),)
+                    if any(t not in depth for t in successors) or (successors and s not in sources))
     return Scene(title, "t" if clock is not None else "step", tuple(layers), tuple(shown), overlay_title, cut)

@@ -28,7 +28,8 @@ from ..hirr.recognition import (
     Proposal, Recognition, hirr_opportunity, propose, recognize, recognize_from_observations
 )
 from ..model.system import Atoms, Goal
-from ..hirr.planner import DEFAULT_PLANNER, DEFAULT_TIMEOUT, Planner
+from ..hirr.planner import Planner
+from ..limits import DEFAULT_PLANNER, DEFAULT_TIMEOUT
 from ..scenario.spec import Scenario
 from ..scenario.system import ScenarioSystem
 from ..vocabulary import COLLECTIVE, Mode, Source

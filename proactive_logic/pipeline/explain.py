@@ -230,7 +230,7 @@ def explain(system, decision: Decision, conventions: Conventions = DEFAULT, rule
 
     chosen = derived(ranked[0]) if ranked else None
     others = [o for o in ranked[1:] if (o.action, o.human) != (ranked[0].action, ranked[0].human)]
-    runner_up = derived(others[0]) if others else None
     beaten = derived(ranked[1]) if len(ranked) > 1 else None
+    runner_up = (beaten if others[0] is ranked[1] else derived(others[0])) if others else None
     return Explanation(system.label(decision.state), str(decision.mode), decision.lookahead or 0, decision.eq,
                        chosen, runner_up, beaten, decided_by(ranked[0], ranked[1]) if len(ranked) > 1 else None)

@@ -101,10 +101,6 @@ def _recognition_json(rec) -> dict | None:
     return {"goal": rec.intention, "plan": list(rec.plan), "plan_lengths": rec.plan_lengths}
 
 
-def _several(system: DynamicSystem) -> bool:
-    return system.several_humans
-
-
 def intentions_json(decision: Decision, scenario) -> dict[str, dict | None]:
     """Several humans: each human's intention (null where none is recognised, or
     HIRR did not run); a collective one is each member's, with ``"collective"``,
@@ -146,7 +142,7 @@ def step_json(system: DynamicSystem, label: str, decision: Decision) -> dict:
         "atoms": sorted(system.atoms(decision.state)),
         "des": format_degree(system.des(decision.state)),
         "eq": format_degree(decision.eq),
-        **({"intentions": intentions_json(decision, system.scenario)} if _several(system)
+        **({"intentions": intentions_json(decision, system.scenario)} if system.several_humans
            else {"intention": intention_json(decision)}),
         **({"lookahead": decision.lookahead} if decision.mode == "early" else {}),
         "opportunities": [opportunity_json(o, True) for o in decision.opportunities],
@@ -209,7 +205,7 @@ def evaluation_table(loaded: Loaded, evaluations: list[tuple[str, Evaluation]]) 
 
 def reproduction_table(cells: list[Cell]) -> str:
     rows = [[c.table, c.row, c.column, c.paper, c.computed, "yes" if c.match else "NO"] for c in cells]
+    shown = "\n".join(c.computed for c in cells)
     return with_legend(render(["table", "row", "column", "paper", "computed", "match"], rows),
-                       opp_legend("\n".join(c.computed for c in cells)),
-                       any_legend("\n".join(c.computed for c in cells)), f"? in the paper's tables: no intention ({NO_INTENTION} here)",
+                       opp_legend(shown), any_legend(shown), f"? in the paper's tables: no intention ({NO_INTENTION} here)",
                        "[eqm: ...] or [hirr: ...]: which system proposed the opportunity chosen")

@@ -81,7 +81,7 @@ def explanation_text(e: Explanation, source: str, intervals=None) -> str:
     shown = [("chosen", e.chosen)]
     if e.beaten is not None:
         shown.append((f"over: {_head(e.beaten[0])}, chosen by {e.decided_by}", e.beaten))
-    if e.runner_up is None or e.runner_up != e.beaten:
+    if e.runner_up is None or e.runner_up is not e.beaten:
         shown.append(("runner-up (the best opportunity of another action)", e.runner_up))
     for title, found in shown:
         if found is None:

@@ -113,6 +113,7 @@ class ScenarioSystem:
                     outcomes = tuple(effect.ground(binding) for effect in spec.outcomes)
                 schemes[name] = GroundScheme(name, spec.name, ground, outcomes)
         self._schemes = dict(sorted(schemes.items()))
+        self._same: dict[str, frozenset[str]] = {}   # same_action's answers, once per name
         self._actions = tuple(self._schemes)
         # a rule without variables has the same ground branches wherever it fires
         self._ground_branches = {i: _branches(rule, {}) for i, rule in enumerate(scenario.free_run)
@@ -345,13 +346,16 @@ class ScenarioSystem:
 
     def same_action(self, name: str) -> frozenset[str]:
         """A scheme's ground name and its PDDL action's, each for the other (``name`` may be a family)."""
-        found: set[str] = set()
-        for g in self._schemes.values():
-            if names_action(name, g.name):
-                found.add(g.pddl.name)
-            if names_action(name, g.pddl.name):
-                found.add(g.name)
-        return frozenset(found - {name})
+        found = self._same.get(name)
+        if found is None:
+            hits: set[str] = set()
+            for g in self._schemes.values():
+                if names_action(name, g.name):
+                    hits.add(g.pddl.name)
+                if names_action(name, g.pddl.name):
+                    hits.add(g.name)
+            found = self._same[name] = frozenset(hits - {name})
+        return found
 
     @property
     def des_combine(self) -> str:
