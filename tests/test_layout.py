@@ -163,3 +163,20 @@ def test_help_says_what_each_registered_engine_and_checker_does(command, option,
     assert set(choices) == set(entries)
     for name, entry in entries.items():
         assert f"{name}: {entry.does}" in text, (command, name)
+
+
+def test_no_layer_switches_on_the_class_of_a_system():
+    """What a command asks of a system is a DynamicSystem member (issue 30): a test of a
+    system's class is left only where a scenario's own rules are read (the factored ASP
+    encoding, the early mode's intention-aware system) or as an assertion narrowing a type."""
+    allowed = {("engines/protocol.py", "scenarios_only"), ("engines/asp.py", "factored"),
+               ("verify/crosscheck.py", "early")}
+    found = []
+    for path in PACKAGE.rglob("*.py"):
+        for n, line in enumerate(path.read_text().splitlines(), 1):
+            if re.search(r"isinstance\([^)]*ScenarioSystem\)", line) and not line.strip().startswith("assert "):
+                found.append((str(path.relative_to(PACKAGE)), n))
+    places = {p for p, _ in found}
+    assert places <= {p for p, _ in allowed} and len(found) == len(allowed), found
+    engines = (PACKAGE / "engines" / "protocol.py").read_text()
+    assert 'getattr(engine, "' not in engines   # Engine declares conventions, timeout and prepare
