@@ -176,7 +176,10 @@ def test_hail_without_warning_the_traces(hiking, hiking_loops):
     assert [label(s.state) for s in steps][:3] == ["s0", "s1.0", "s2.0'"] and label(steps[-1].state) == "s4.0"
     assert [s.turn.enacted for s in steps][:3] == [None, "gather(water_bottle)", "tell(leave_home)"]
     eqm = check(hiking_loops("eqm"), start, f, None)
-    assert eqm.holds and eqm.traces == 24 and eqm.length == 4 and not eqm.bounded
+    # decided on every trace once EqM has warned: explored on the fly, not to the loop's end
+    assert eqm.holds and not eqm.whole_loop and eqm.traces is None and eqm.length is None and not eqm.bounded
+    whole = check(hiking_loops("eqm"), start, f, None, "asp")
+    assert whole.holds and whole.whole_loop and whole.traces == 24 and whole.length == 4
     # K = 1 and K = 0: EqM still warns one step ahead; with K = 0 it sees the hail only once it is there
     assert check(hiking_loops("eqm", 1), start, f, None).holds
     assert not check(hiking_loops("eqm", 0), start, f, None).holds
@@ -197,7 +200,8 @@ def test_checkers_agree_on_hiking(hiking_loops_session, formula, policy, horizon
     start = hiking.state("s0")
     verdicts = [check(loop, start, formula, horizon, c) for c in TRACING_CHECKERS]
     assert verdicts[0].holds == verdicts[1].holds
-    assert verdicts[0].traces == verdicts[1].traces
+    if all(v.whole_loop for v in verdicts):     # the explicit checker without a length may stop early
+        assert verdicts[0].traces == verdicts[1].traces
 
 
 def test_the_papers_observed_runs_are_traces_of_the_loop(hiking, hiking_loops):
@@ -218,7 +222,9 @@ def test_check_exit_codes_json_and_trace_file(tmp_path, capsys):
     out = tmp_path / "trace.json"
     assert main(["check", str(HIKING), "--policy", "none", "--property", WARNED, "--json", "--trace-out", str(out)]) == 1
     doc = json.loads(capsys.readouterr().out)
-    assert doc["verdict"] == "violated" and doc["traces"] == 4 and doc["counterexample"]["format"] == "proactive-logic/trace@2"
+    assert doc["verdict"] == "violated" and doc["counterexample"]["format"] == "proactive-logic/trace@2"
+    assert doc["whole_loop"] is False and doc["traces"] is None and doc["checker"] == "explicit"
+    assert doc["checker_chosen_because"] == "the default without a length: it explores the loop on the fly"
     trace = json.loads(out.read_text())
     assert trace == doc["counterexample"]
     assert [s["name"] for s in trace["steps"]] == ["s0", "s1.0", "s2.0", "s3.0", "s4.0"]
@@ -229,7 +235,8 @@ def test_check_exit_codes_json_and_trace_file(tmp_path, capsys):
     assert main(["check", str(HIKING), "--policy", "eqm", "--property", WARNED, "--trace-out", str(held)]) == 0
     assert not held.exists()
     text = capsys.readouterr().out
-    assert text.startswith("holds: ") and "24 traces" in " ".join(text.split())
+    assert text.startswith("holds: ") and "traces not counted" in " ".join(text.split())
+    assert "the formula was decided on every trace before its end" in " ".join(text.split())
 
 
 def test_check_counterexample_table(capsys, monkeypatch):

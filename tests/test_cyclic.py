@@ -168,10 +168,14 @@ def test_the_lasso_facts_run_on_clingo_alone(tmp_path, capsys):
     assert done.returncode == 1 and "10 positions" in done.stdout and "loop(0,9)" in done.stdout
 
 
-def test_the_default_checker_is_explicit_with_cycles_and_asp_without(capsys):
-    assert ring(capsys, "G !alarm")["checker"] == "explicit"
-    assert ring(capsys, "G !alarm", "-H", "5")["checker"] == "asp"
-    assert check_json(capsys, "hiking", "--policy", "none", "--property", "G true")["checker"] == "asp"
+def test_the_default_checker_is_chosen_by_the_check_and_its_size(capsys):
+    unbounded = ring(capsys, "G !alarm")
+    assert unbounded["checker"] == "explicit" and unbounded["checker_chosen_because"].startswith("the default without")
+    small = ring(capsys, "G !alarm", "-H", "5")
+    assert small["checker"] == "asp" and "at most 2,000 states" in small["checker_chosen_because"]
+    assert check_json(capsys, "hiking", "--policy", "none", "--property", "G true")["checker"] == "explicit"
+    given = check_json(capsys, "hiking", "--policy", "none", "--property", "G true", "-H", "3", "--checker", "explicit")
+    assert given["checker"] == "explicit" and given["checker_chosen_because"] is None
 
 
 # -- interchange -----------------------------------------------------------------------------------------

@@ -246,7 +246,8 @@ def test_the_properties_hold_or_fail_as_expected_in_every_mode(capsys, name, che
     assert all(c["as_expected"] for c in checks)
     by_entry: dict = {}
     for c in checks:
-        by_entry.setdefault((c["property"], c["lookahead"], c["length"], c["start"]), {})[c["policy"]] = c["verdict"]
+        scope = c["length"] if c["scope"]["kind"] == "bounded" else "unbounded"
+        by_entry.setdefault((c["property"], c["lookahead"], scope, c["start"]), {})[c["policy"]] = c["verdict"]
     differing = [e for e, v in by_entry.items() if {"integrated", "early"} <= set(v) and v["integrated"] != v["early"]]
     assert differing, f"{name}: no entry separates integrated and early"
 

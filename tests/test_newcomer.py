@@ -67,8 +67,8 @@ def test_the_loop_exploration_shows_states_and_plans(tmp_path):
     assert code == 1 and out.startswith("violated")
     assert re.search(r"exploring the loop: \d+ states? decided, \d+ plans? computed", terminal), terminal
     # the summary splits the time: the loop (deciding, planning) and the checker's search
-    assert re.search(r"loop\s+explored\s+in\s+[\d.]+\s+s\s+\(12\s+states\s+decided,\s+\d+\s+plans\s+computed\),\s+"
-                     r"checked\s+by\s+clingo\s+in\s+[\d.]+\s+s", out), out
+    assert re.search(r"loop\s+explored\s+in\s+product\s+in\s+[\d.]+\s+s\s+\(9\s+states\s+decided,\s+\d+\s+plans\s+"
+                     r"computed\),\s+checked\s+by\s+the\s+explicit\s+checker\s+\(the\s+default", out), out
 
 
 @pytest.mark.long   # the whole of hiking's 59,905 states (5 s)
@@ -141,7 +141,7 @@ def test_one_spelling_for_no_intention_and_unnamed_states(capsys, monkeypatch):
                  "--goals", "breakfast/goals.txt"]) == 0
     assert "intention: " in capsys.readouterr().out
     # a trace through states the scenario does not name: u and 8 digits of their atoms' digest, as everywhere
-    assert main(["check", "hiking", "--policy", "eqm", "--property", "G !gathered(water_bottle)"]) == 1
+    assert main(["check", "hiking", "--policy", "eqm", "--property", "G !gathered(water_bottle)", "--checker", "asp"]) == 1
     out = capsys.readouterr().out
     assert re.search(r"\| u\d{8} ", out) and "u and 8 digits: a state the scenario does not name" in out
     assert " - " not in [line.split("|")[1] for line in out.splitlines() if line[:1].isdigit()]

@@ -131,7 +131,7 @@ def test_a_property_sweep_gives_the_verdicts_of_check(capsys, scheduler, tmp_pat
                             "--property", WARNED, "--scheduler", scheduler, "-o", str(out),
                             "--picture", str(tmp_path / "warned.svg"), "--json"])
     assert doc["format"] == "proactive-logic/sweep@1" and doc["scheduler"] == scheduler and doc["workers"] == 2
-    assert doc["property"] == WARNED and doc["start"] == "s0" and doc["checker"] == "asp"
+    assert doc["property"] == WARNED and doc["start"] == "s0" and doc["checker"] == "explicit"
     base = load(HIKING)
     formula = parse(WARNED)
     for cell in doc["cells"]:
@@ -158,16 +158,16 @@ def test_a_failed_cell_is_reported_and_the_others_kept(capsys, scheduler, tmp_pa
     (lamp / "problem.pddl").write_text(LAMP_PROBLEM)
     (lamp / "scenario.toml").write_text(LAMP)
     table = tmp_path / "lamp.json"
-    # dark = 1/2: the robot switches the lamp on again and again, a loop with cycles, whose product search
-    # looks at its time limit at once; dark = 1: nothing to do, the lamp goes out, an acyclic loop checked
-    # without ever reaching the point where the limit is looked at
-    argv = ["sweep", str(lamp), "--grid", "dark=1/2,1", "--policy", "eqm", "--property", "G true",
+    # dark = 1/2: the robot switches the lamp on again and again, a loop with cycles, whose traces to
+    # H = 2,000 the explicit search walks past the step where it looks at its time limit (the 1,024th);
+    # dark = 1: nothing to do, the lamp goes out, a trace of one step, checked before that step
+    argv = ["sweep", str(lamp), "--grid", "dark=1/2,1", "--policy", "eqm", "--property", "G true", "-H", "2000",
             "--checker", "explicit", "--solver-timeout", "0.000001",
             "--scheduler", scheduler, "-o", str(table), "--picture", str(tmp_path / "lamp.png")]
     assert main(argv) == 4                                   # incomplete: one cell of two has no answer
     captured = capsys.readouterr()
     assert captured.err.count("\n") == 1 and captured.err.startswith("proactive: incomplete: 1 of 2 cells failed")
-    assert "cell 0 (dark=1/2): check (explicit): the product's search took longer than 1e-06 s" in captured.err
+    assert "cell 0 (dark=1/2): check (explicit): the search took longer than 1e-06 s" in captured.err
     assert "2 cells, 1 failed" in captured.out
     doc = json.loads(table.read_text())
     failed, kept = doc["cells"]

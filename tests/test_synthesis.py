@@ -136,7 +136,7 @@ def test_json_contract_and_the_witness_rechecked(capsys):
                                                           "high_included": True}}]
     assert found["witness"] == {"dirty_dishes": "7/20"}
     check = found["witness_check"]
-    assert check["holds"] is True and check["checker"] == "explicit" and "--set dirty_dishes=7/20" in check["command"]
+    assert check["holds"] is True and check["checker"] == "asp" and "--set dirty_dishes=7/20" in check["command"]
     # the command printed is proactive check's own, and says so
     argv = __import__("shlex").split(check["command"])[1:]
     assert main(argv) == 0

@@ -36,17 +36,24 @@ class Job:
 
 
 class Loops:
-    """The closed loops of one loaded system: one engine and one pipeline serve every policy."""
+    """The closed loops of one loaded system: one engine and one pipeline serve every policy, and
+    one loop each (policy, K, whether intentions are observed) serves every property: its turns
+    are decided once for all the checks of ``--all``."""
 
     def __init__(self, loaded: Loaded, args: argparse.Namespace) -> None:
         self.loaded, self.args = loaded, args
         self.engine = engine_of(loaded, args)
         self.pipeline = pipeline_of(loaded, args, self.engine) if loaded.scenario is not None else None
+        self._loops: dict[tuple, ClosedLoop] = {}
 
     def of(self, policy: str, lookahead: int | None, formula) -> ClosedLoop:
         K = self.loaded.lookahead if lookahead is None else lookahead
-        return loop_of(self.loaded, Policy(policy, K), self.engine, self.pipeline, mentions_intention(formula),
-                       conventions_of(self.args))
+        key = (policy, K, mentions_intention(formula))
+        found = self._loops.get(key)
+        if found is None:
+            found = self._loops[key] = loop_of(self.loaded, Policy(policy, K), self.engine, self.pipeline, key[2],
+                                               conventions_of(self.args))
+        return found
 
 
 def cmd_check(args: argparse.Namespace) -> int:
@@ -115,7 +122,7 @@ def _facts(loop: ClosedLoop, start, start_name: str, formula, verdict, args: arg
     facts, _, den = loop_facts(graph, formula)
     cyclic = isinstance(graph, Reachable)
     program, run = ("lasso.lp", f"--lasso {hint_path(args.facts_out)} {bound(graph, formula) - 1}") if cyclic else \
-        ("loop.lp", f"{hint_path(args.facts_out)} {verdict.length}")
+        ("loop.lp", f"{hint_path(args.facts_out)} {graph.length}")
     # user text in the comment lines is made one line, and the file name shell-quoted: never a clause
     return (one_line(f"% proactive-logic loop facts for encodings/asp/{program}: {formula}") + "\n"
             + one_line(f"% policy {verdict.policy}, K = {verdict.lookahead}, from {start_name}; values over den = {den}")
@@ -180,8 +187,9 @@ def _check_all(loaded: Loaded, loops: Loops, args: argparse.Namespace) -> int:
             ok = ok and good
             records.append({"property": prop.name, "says": prop.says, "expected": e.outcome, "as_expected": good,
                             "start": job.start, **verdict_json(loaded.system, verdict, loaded.source, job.start)})
-            h = verdict.length if verdict.bounded else "-" if verdict.cyclic else f"({verdict.length})"
-            traces = "inf" if verdict.traces is None else f"{verdict.traces:,}"
+            h = verdict.length if verdict.bounded else "-" if verdict.cyclic else \
+                "?" if verdict.length is None else f"({verdict.length})"
+            traces = "inf" if verdict.cyclic else "?" if verdict.traces is None else f"{verdict.traces:,}"
             rows.append([prop.name, verdict.policy, f"{job.start} {verdict.lookahead} {h}", e.outcome,
                          verdict.word, as_expected(good), f"{traces} {verdict.states:,}",
                          f"{verdict.explore_seconds:.2f}+{verdict.search_seconds:.2f}"])
@@ -193,8 +201,9 @@ def _check_all(loaded: Loaded, loops: Loops, args: argparse.Namespace) -> int:
                                                "traces states", "seconds"], rows, keep=(5,)),
                                        "from K H: the start state, EqM's look-ahead K and the traces' length H "
                                        "(a bound given; (H): an acyclic loop's longest trace; -: unbounded, the "
-                                       "loop has cycles); traces states: the traces (inf: infinitely many) and the "
-                                       "distinct states checked; seconds: "
+                                       "loop has cycles; ?: not known, the loop was explored only until the "
+                                       "formula was decided); traces states: the traces (inf: infinitely many; "
+                                       "?: not counted) and the distinct states checked; seconds: "
                                        "exploring the closed loop (the policy deciding, HIRR planning) + the "
                                        "checker's search",
                                        "a query: *: every maximal trace; its model's states; seconds in all"

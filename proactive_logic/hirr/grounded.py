@@ -85,6 +85,10 @@ class GroundOp:
         return out
 
 
+SKIP, MISSING = -1, -2
+"""How :meth:`GroundTask.state_indices` reads an atom the task has no index for."""
+
+
 @dataclass(frozen=True, eq=False)
 class GroundTask:
     """The grounded task.  Atoms are ``"pred(a,b)"`` strings, lowercase."""
@@ -100,38 +104,58 @@ class GroundTask:
     ops_by_name: dict[str, tuple[int, ...]] = field(repr=False)
     compiled: dict = field(default_factory=dict, repr=False)  # search structures per goal (search.compile_for)
     relevant: Relevant | None = field(default=None, repr=False)  # restricted to these (relevance); None: whole
+    _read: dict = field(default_factory=dict, repr=False)  # a query atom -> its index, SKIP or MISSING
+    _goals: dict = field(default_factory=dict, repr=False)  # (pos, neg) -> their indices, when the state is not read
 
     def state_indices(self, state: Iterable[str]) -> list[int]:
-        """Atom indices of a query state (see module docstring for the rules)."""
+        """Atom indices of a query state (see module docstring for the rules); what each
+        atom is read as is decided once per atom text."""
         bits = []
-        idx = self.atom_index
+        read = self._read
         missing = []
         for raw in state:
-            a = raw if raw in idx else normalize_atom(raw)
-            i = idx.get(a)
-            if i is not None:
+            i = read.get(raw)
+            if i is None:
+                i = read[raw] = self._read_atom(raw)
+            if i >= 0:
                 bits.append(i)
-                continue
-            pred, args = parse_atom(a)
-            if pred not in self.predicates or a in self.static_true:
-                continue
-            if self.relevant is not None and not self.relevant.matches(pred, args):
-                continue  # nothing the grounding serves reads it
-            if pred in self.fluent_predicates:
-                missing.append(a)
-            else:
-                raise ValueError("static atom %s is false in the problem's init; "
-                                 "pass it in extra_atoms to make %s fluent" % (a, pred))
+            elif i == MISSING:
+                missing.append(normalize_atom(raw))
         if missing:
             raise UngroundedAtom("atoms not relaxed-reachable from init ∪ extra_atoms: %s"
                                  % sorted(missing))
         return bits
 
+    def _read_atom(self, raw: str) -> int:
+        idx = self.atom_index
+        a = raw if raw in idx else normalize_atom(raw)
+        i = idx.get(a)
+        if i is not None:
+            return i
+        pred, args = parse_atom(a)
+        if pred not in self.predicates or a in self.static_true:
+            return SKIP
+        if self.relevant is not None and not self.relevant.matches(pred, args):
+            return SKIP  # nothing the grounding serves reads it
+        if pred in self.fluent_predicates:
+            return MISSING
+        raise ValueError("static atom %s is false in the problem's init; "
+                         "pass it in extra_atoms to make %s fluent" % (a, pred))
+
     def goal_indices(self, goal_pos: Iterable[str], goal_neg: Iterable[str],
                      state: frozenset[str]) -> tuple[list[int], list[int]] | None:
-        """Goal atom indices (pos, neg), or None if statically unreachable."""
+        """Goal atom indices (pos, neg), or None if statically unreachable; kept per goal when
+        every goal atom has an index (the answer does not read the state then)."""
+        key = (tuple(goal_pos), tuple(goal_neg))
+        found = self._goals.get(key)
+        if found is not None:
+            return list(found[0]), list(found[1])
         gp: list[int] = []
         gn: list[int] = []
+        if all(normalize_atom(a) in self.atom_index for a in (*key[0], *key[1])):
+            gp, gn = [self.atom_index[normalize_atom(a)] for a in key[0]], [self.atom_index[normalize_atom(a)] for a in key[1]]
+            self._goals[key] = (tuple(gp), tuple(gn))
+            return gp, gn
         st = _Normalised(state)
         for atoms, found, wanted in ((goal_pos, gp, True), (goal_neg, gn, False)):
             for raw in atoms:

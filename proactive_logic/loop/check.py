@@ -25,6 +25,8 @@ from ..ltlf.syntax import Atom, Did, Formula, Intends, position
 from ..model.atoms import family
 from ..model.system import StateKey
 from . import asp_check, explicit_check, lasso_check, product, storm_check
+from ..ltlf.automaton import Automaton
+from .packed import explored, stepper
 from .closed_loop import ClosedLoop
 from .graph import LoopGraph, explore
 from .mdp import of_positions, of_reachable
@@ -49,13 +51,26 @@ class Verdict:
     explore_seconds: float = 0.0   # exploring the loop (the policy deciding at every state, HIRR planning)
     search_seconds: float = 0.0    # the checker's search for a violating trace
     plans: int | None = None       # HIRR's plans computed while exploring (None: the policy plans nothing)
+    whole_loop: bool = True
+    """Every state the loop reaches was explored.  Without a length the explicit checker explores
+    on the fly and stops where the formula is decided: at a violation, or on every trace where
+    the formula can no longer fail; the counts are then of what it explored, and ``length`` and
+    ``traces`` are ``None`` (not known)."""
+    loop_cycles: bool | None = None
+    """The loop has cycles (``None``: not known, the loop was not explored whole; left ``None``
+    by the checks that explore it whole, where :attr:`cyclic` says)."""
+    chosen_because: str | None = None
+    """Why the checker was the default one (:func:`default_checker`); ``None``: the user chose it."""
 
     @property
     def word(self) -> str:
         return "holds" if self.holds else "violated"
 
     @property
-    def cyclic(self) -> bool:
+    def cyclic(self) -> bool | None:
+        """The loop has cycles (an unbounded check on lassos); ``None``: not known."""
+        if self.loop_cycles is not None or not self.whole_loop:
+            return self.loop_cycles
         return not self.bounded and self.length is None
 
     @property
@@ -65,10 +80,22 @@ class Verdict:
         return {"kind": "bounded", "H": self.length} if self.bounded else {"kind": "unbounded"}
 
 
-def default_checker(cyclic: bool) -> Checker:
-    """``asp`` (shortest counterexamples) on a bounded or acyclic loop; ``explicit`` on one with
-    cycles, where clingo must go on to its completeness bound before it can say "holds"."""
-    return Checker.EXPLICIT if cyclic else Checker.ASP
+ASP_UP_TO = 2_000
+"""A bounded check's default checker is clingo up to this many decision states (its
+counterexamples are the shortest), the explicit checker above (docs/performance.md)."""
+
+
+def default_checker(bounded: bool, decision_states: int = 0) -> tuple[Checker, str]:
+    """The checker ``check`` uses when none is given, and why, by the check's kind and size:
+    without a length the explicit checker (it explores the loop on the fly, in product with
+    the formula's automaton, and stops where the formula is decided; clingo and Storm need the
+    whole loop first); with a length H clingo on a loop of at most :data:`ASP_UP_TO` decision
+    states (shortest counterexamples), the explicit checker on a larger one."""
+    if not bounded:
+        return Checker.EXPLICIT, "the default without a length: it explores the loop on the fly"
+    if decision_states <= ASP_UP_TO:
+        return Checker.ASP, f"the default for a bounded loop of at most {ASP_UP_TO:,} states"
+    return Checker.EXPLICIT, f"the default for a bounded loop of more than {ASP_UP_TO:,} states"
 
 
 def _asp(graph: LoopGraph | Reachable, formula: Formula, timeout: float | None, progress) -> Trace | None:
@@ -80,7 +107,7 @@ def _asp(graph: LoopGraph | Reachable, formula: Formula, timeout: float | None, 
 def _explicit(graph: LoopGraph | Reachable, formula: Formula, timeout: float | None, progress) -> Trace | None:
     if isinstance(graph, LoopGraph):
         return explicit_check.find_violation(graph, formula, timeout)
-    return product.find_violation(graph, formula, timeout)
+    return product.find_violation(graph.loop, graph.start, formula, timeout)
 
 
 def _storm(graph: LoopGraph | Reachable, formula: Formula, timeout: float | None, progress) -> Trace | None:
@@ -143,6 +170,14 @@ def check(loop: ClosedLoop, start: StateKey, formula: Formula, length: int | Non
         plans = "" if planner is None else f", {count(planner.stats.queries - planned, 'plan')} computed"
         progress.working_on(f"exploring the loop: {count(n, 'state')} decided{plans}")
 
+    def plans() -> int | None:
+        return None if planner is None else planner.stats.queries - planned
+
+    searched_for = named_alike(formula, loop.system.same_action)   # did(a): a's scheme and PDDL names alike
+    chosen = Checker(checker) if checker is not None else None
+    if length is None and chosen in (None, Checker.EXPLICIT):
+        because = None if chosen is not None else default_checker(False)[1]
+        return _streamed(loop, start, formula, searched_for, timeout, progress, exploring, began, because, plans)
     loop.on_decide = exploring
     try:
         graph = loop_graph(loop, start, length)
@@ -150,21 +185,42 @@ def check(loop: ClosedLoop, start: StateKey, formula: Formula, length: int | Non
         loop.on_decide = None
     explored = time.perf_counter()
     cyclic = isinstance(graph, Reachable)
-    checker = Checker(checker) if checker is not None else default_checker(cyclic)
+    because = None
+    if chosen is None:
+        chosen, because = default_checker(length is not None, len(graph.decision_states))
     if not cyclic:
         progress.total = len(graph.positions)
-    progress.working_on(f"searching ({checker})")
-    searched_for = named_alike(formula, loop.system.same_action)   # did(a): a's scheme and PDDL names alike
-    trace = find_violation(graph, searched_for, checker, timeout, progress)
+    progress.working_on(f"searching ({chosen})")
+    trace = find_violation(graph, searched_for, chosen, timeout, progress)
     searched = time.perf_counter()
     progress.working_on("replaying the counterexample")
     counterexample = None if trace is None else replay(loop, start, None if cyclic else graph.length, trace,
-                                                       searched_for, checker)
+                                                       searched_for, chosen)
     return Verdict(formula, loop.policy.name, loop.policy.lookahead, None if cyclic else graph.length,
-                   length is not None, checker, trace is None, len(graph.decision_states),
+                   length is not None, chosen, trace is None, len(graph.decision_states),
                    graph.outcome_states() if cyclic else graph.states_covered(), None if cyclic else graph.traces(),
-                   counterexample, time.perf_counter() - began, explored - began, searched - explored,
-                   None if planner is None else planner.stats.queries - planned)
+                   counterexample, time.perf_counter() - began, explored - began, searched - explored, plans(),
+                   chosen_because=because)
+
+
+def _streamed(loop: ClosedLoop, start: StateKey, formula: Formula, searched_for: Formula, timeout: float | None,
+              progress: Progress, exploring: Callable[[int], None], began: float, because: str | None,
+              plans: Callable[[], int | None]) -> Verdict:
+    """The explicit checker without a length, on the fly (:mod:`.product`, :mod:`.packed`):
+    exploring and searching interleave; ``explore_seconds`` is the product's breadth-first
+    build (every decision), ``search_seconds`` the cycles' search and the trace."""
+    progress.working_on("exploring the loop in product with the formula (the policy decides on the way)")
+    steps = stepper(loop, start, Automaton(searched_for))
+    steps.on_expand = exploring
+    trace, searched_product = product.search(steps, searched_for, timeout)
+    explored_at, seen = searched_product.built_at, explored(steps, searched_product.may_cycle())
+    searched = time.perf_counter()
+    progress.working_on("replaying the counterexample")
+    counterexample = None if trace is None else replay(loop, start, None, trace, searched_for, Checker.EXPLICIT)
+    return Verdict(formula, loop.policy.name, loop.policy.lookahead, seen.longest, False, Checker.EXPLICIT,
+                   trace is None, seen.decision_states, seen.states, seen.traces, counterexample,
+                   time.perf_counter() - began, explored_at - began, searched - explored_at, plans(),
+                   whole_loop=seen.whole, loop_cycles=seen.cycles, chosen_because=because)
 
 
 def loop_graph(loop: ClosedLoop, start: StateKey, length: int | None) -> LoopGraph | Reachable:

@@ -25,7 +25,7 @@ PROGRAM = "asp/lasso.lp"
 
 def bound(graph: Reachable, formula: Formula) -> int:
     """The number of positions up to which a violation must show (the encoding's header)."""
-    nodes, untils = product_size(graph, formula)
+    nodes, untils = product_size(graph.loop, graph.start, formula)
     return (untils + 2) * nodes
 
 

@@ -8,6 +8,8 @@ choice.  Ties are broken by :meth:`Opportunity.sort_key` (see
 
 from __future__ import annotations
 
+import bisect
+
 from dataclasses import dataclass, field
 from functools import cached_property
 from fractions import Fraction
@@ -94,10 +96,17 @@ def _identity(o):
     return o
 
 
-def evaluation_from_pool(state: StateKey, lookahead: int, pool: Iterable[Opportunity]) -> Evaluation:
+def evaluation_from_pool(state: StateKey, lookahead: int, pool: Iterable[Opportunity],
+                         ranked: Sequence[Opportunity] = ()) -> Evaluation:
     """The one definition of ``Eq(s, K) = 1 - max`` degree (1 when nothing is
-    inferred) and of the choice (the best inferred opportunity)."""
+    inferred) and of the choice (the best inferred opportunity); ``ranked``: more of
+    the pool, inferred and best first already (an engine's evaluation), merged in."""
     inferred = best_first(pool)
+    if ranked:
+        merged = list(ranked)
+        for o in reversed(inferred):       # where the order puts it, before equal keys: as a stable sort would
+            merged.insert(bisect.bisect_left(merged, o.sort_key(), key=Opportunity.sort_key), o)
+        inferred = merged
     return evaluation_from_ranked(state, lookahead, inferred[0] if inferred else None, lambda: inferred, _identity)
 
 

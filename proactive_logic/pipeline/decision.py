@@ -183,8 +183,7 @@ class Pipeline:
             pool.extend(opp for _, _, opp in found.values() if opp is not None)
         if mode in (Mode.EQM, Mode.INTEGRATED):
             evaluation = self.engine.evaluate(state, lookahead)
-            pool.extend(evaluation.opportunities)
-        pooled = evaluation_from_pool(state, lookahead, pool)
+        pooled = evaluation_from_pool(state, lookahead, pool, evaluation.opportunities if evaluation else ())
         return self._decision(mode, state, pooled, found, evaluation, lookahead)
 
     def _decision(self, mode: Mode, state: Atoms, pooled: Evaluation, found: dict, evaluation: Evaluation | None,

@@ -36,15 +36,22 @@ CHECKER_WORDS = {"asp": "clingo", "explicit": "the explicit checker", "storm": "
 def scope(v: Verdict) -> str:
     if v.bounded:
         until = f"traces of at most H = {v.length} steps (a bounded answer: longer traces are not looked at)"
+    elif not v.whole_loop:
+        why = "stopped at the violation" if not v.holds else "the formula was decided on every trace before its end"
+        until = (f"every maximal trace, finite or infinite (explored on the fly, in product with the formula: "
+                 f"{why}; the rest of the loop was not explored)")
     elif v.cyclic:
         until = "every maximal trace, finite or infinite (the loop has cycles: LTL on its lassos)"
     else:
         until = f"every maximal trace, to the end of the free-run (the loop is acyclic; the longest has {v.length} steps)"
-    traces = "infinitely many traces" if v.traces is None else count(v.traces, "trace")
+    traces = "infinitely many traces" if v.cyclic else "traces not counted" if v.traces is None \
+        else count(v.traces, "trace")
     plans = "" if v.plans is None else f", {count(v.plans, 'plan')} computed"
+    explored = "loop explored" if v.bounded or v.checker != "explicit" else "loop explored in product"
+    chosen = "" if v.chosen_because is None else f" ({v.chosen_because})"
     return (f"{traces}, {count(v.states, 'state')} ({v.decision_states:,} where the policy decides), "
-            f"{until}; loop explored in {v.explore_seconds:.2f} s ({count(v.decision_states, 'state')} decided{plans}), "
-            f"checked by {CHECKER_WORDS.get(v.checker, v.checker)} in {v.search_seconds:.2f} s")
+            f"{until}; {explored} in {v.explore_seconds:.2f} s ({count(v.decision_states, 'state')} decided{plans}), "
+            f"checked by {CHECKER_WORDS.get(v.checker, v.checker)}{chosen} in {v.search_seconds:.2f} s")
 
 
 def verdict_words(v: Verdict) -> str:
@@ -186,6 +193,8 @@ def verdict_json(system: DynamicSystem, v: Verdict, source: str, start: str) -> 
         "scope": v.scope,
         "cyclic": v.cyclic,
         "checker": v.checker,
+        "checker_chosen_because": v.chosen_because,     # null: given by --checker
+        "whole_loop": v.whole_loop,                     # false: explored on the fly until the formula was decided
         "verdict": v.word,
         "traces": v.traces,
         "states": v.states,

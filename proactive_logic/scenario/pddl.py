@@ -59,12 +59,13 @@ class GroundAction:
         return self.precondition(atoms)
 
     def apply(self, atoms: frozenset[str]) -> frozenset[str]:
-        if self._fixed is not None:
-            adds, deletes = self._fixed
-            return (atoms - deletes) | adds
-        deletes = {a for test, a in self.delete if test(atoms)}
-        adds = {a for test, a in self.add if test(atoms)}
+        adds, deletes = self.change(atoms)
         return (atoms - deletes) | adds
+
+    def change(self, atoms: frozenset[str]) -> tuple[frozenset[str], frozenset[str]]:
+        """(adds, deletes) at ``atoms``, a function of the atoms :attr:`mentions` names."""
+        return self._fixed if self._fixed is not None else (frozenset(a for test, a in self.add if test(atoms)),
+                                                             frozenset(a for test, a in self.delete if test(atoms)))
 
 
 def _always(_: frozenset[str]) -> bool:

@@ -45,11 +45,15 @@ class GroundScheme:
     outcomes: tuple[tuple[frozenset[str], frozenset[str]], ...] | None
 
     def results(self, atoms: Atoms) -> frozenset[Atoms] | None:
+        changes = self.changes(atoms)
+        return None if changes is None else frozenset((atoms - delete) | add for add, delete in changes)
+
+    def changes(self, atoms: Atoms) -> tuple[tuple[frozenset[str], frozenset[str]], ...] | None:
+        """(adds, deletes) of each outcome at ``atoms`` (``None``: not applicable); a function
+        of the atoms the PDDL action :attr:`~.pddl.GroundAction.mentions`."""
         if not self.pddl.applicable(atoms):
             return None
-        if self.outcomes is None:
-            return frozenset((self.pddl.apply(atoms),))
-        return frozenset((atoms - delete) | add for add, delete in self.outcomes)
+        return (self.pddl.change(atoms),) if self.outcomes is None else self.outcomes
 
 
 class Projection:
@@ -115,7 +119,7 @@ class ScenarioSystem:
         self._des_view = None if d.table else Projection([r.condition for r in d.rules])
         self._des_by_view: dict[frozenset[str], Fraction] = {}
         self._rule_view = Projection([r.condition for r in scenario.free_run])
-        self._choices: dict[tuple, list[tuple[frozenset[str], frozenset[str], frozenset[str]]] | None] = {}
+        self._changes: dict[tuple, tuple] = {}
         self._distributions: dict[Atoms, tuple] = {}
         self._change_dists: dict[tuple, tuple | None] = {}
         read = [g.pddl.mentions for g in self._schemes.values()]
@@ -146,18 +150,31 @@ class ScenarioSystem:
         """Each free-run choice at ``state``: its successor and the human actions
         its branches stand for (the rules' ``human`` marks, ground), in a fixed
         order.  Two choices may lead to the same successor."""
+        return tuple(((state - removed) | added, steps) for removed, added, steps in self.free_run_changes(state))
+
+    def free_run_changes(self, state: Atoms) -> tuple[tuple[frozenset[str], frozenset[str], frozenset[str]], ...]:
+        """Each free-run choice at ``state`` as (removed, added, human actions): its successor
+        is ``(state - removed) | added`` (the clock's tick included); none at a dead end.  A
+        function of the time and of :attr:`rule_view`, computed once per such pair."""
         times = ticking(self.scenario, state)
         if times is None:
             return ()
         time, _ = times
         key = (time, self._rule_view(state))
-        choices = self._choices.get(key, ())
-        if choices == ():
-            choices = self._choices[key] = self._free_run_choices(state, time)
-        if choices is None:
-            return ()
-        base, tick = clock_moved(self.scenario, state, times)
-        return tuple(((base - deletes) | adds | tick, steps) for adds, deletes, steps in choices)
+        found = self._changes.get(key)
+        if found is None:
+            choices = self._free_run_choices(state, time)
+            (base, tick), found = clock_moved(self.scenario, state, times), ()
+            if choices is not None:
+                moved = state - base
+                found = tuple((deletes | moved, adds | tick, steps) for adds, deletes, steps in choices)
+            self._changes[key] = found
+        return found
+
+    @property
+    def rule_view(self) -> Projection:
+        """What the free-run's rules read (with the time, what their choices depend on)."""
+        return self._rule_view
 
     def _free_run_choices(self, state: Atoms, time: int | None) -> list[tuple[frozenset[str], frozenset[str], frozenset[str]]] | None:
         """Each way to pick one branch of every firing rule, as (adds, deletes,
