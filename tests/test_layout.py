@@ -168,9 +168,10 @@ def test_help_says_what_each_registered_engine_and_checker_does(command, option,
 def test_no_layer_switches_on_the_class_of_a_system():
     """What a command asks of a system is a DynamicSystem member (issue 30): a test of a
     system's class is left only where a scenario's own rules are read (the factored ASP
-    encoding, the early mode's intention-aware system) or as an assertion narrowing a type."""
+    encoding, the early mode's intention-aware system, the streaming checker's bit sets) or as
+    an assertion narrowing a type."""
     allowed = {("engines/protocol.py", "scenarios_only"), ("engines/asp.py", "factored"),
-               ("verify/crosscheck.py", "early")}
+               ("verify/crosscheck.py", "early"), ("loop/packed.py", "packs")}
     found = []
     for path in PACKAGE.rglob("*.py"):
         for n, line in enumerate(path.read_text().splitlines(), 1):

@@ -24,8 +24,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from fractions import Fraction
 
-from lark import Lark, Token, Transformer
-from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
+from .parser_tables import (Lark_StandAlone, Token, Transformer, UnexpectedCharacters, UnexpectedEOF, UnexpectedInput,
+                            UnexpectedToken, VisitError)
 
 from ..errors import InputError
 from ..exact import format_degree, parse_degree
@@ -191,36 +191,6 @@ def _wrap(f: Formula, at_least: int) -> str:
 
 
 # -- the parser -----------------------------------------------------------------------
-_GRAMMAR = r"""
-?start: formula
-?formula: disj | disj IMPLIES formula           -> implies
-?disj: conj | disj "|" conj                     -> or_
-?conj: until | conj "&" until                   -> and_
-?until: unary | unary "U" until                 -> until
-?unary: primary
-      | "!" unary                               -> not_
-      | "X" unary                               -> next
-      | "F" unary                               -> eventually
-      | "G" unary                               -> always
-      | "F" WITHIN unary                        -> eventually_within
-      | "G" WITHIN unary                        -> always_within
-?primary: "(" formula ")"
-        | "true"                                -> true
-        | "false"                               -> false
-        | QUANTITY CMP NUMBER                   -> compare
-        | NAME arguments?                       -> atom
-arguments: "(" term ("," term)* ")"
-term: NAME arguments? | INT
-IMPLIES: "->"
-WITHIN.2: /<=\s*[0-9]+/
-QUANTITY.2: /(des|eq)\b/
-CMP: "<=" | ">=" | "!=" | "<" | ">" | "="
-NUMBER: /[0-9]+(\.[0-9]+)?(\/[0-9]+)?/
-NAME: /[a-z_][a-zA-Z0-9_]*(-[a-zA-Z0-9_]+)*/
-INT: /-?[0-9]+/
-%import common.WS
-%ignore WS
-"""
 
 _EXPECTED = {
     "IMPLIES": "'->'", "VBAR": "'|'", "AMPERSAND": "'&'", "U": "'U'", "BANG": "'!'", "X": "'X'", "F": "'F'",
@@ -229,7 +199,7 @@ _EXPECTED = {
     "INT": "a number", "WITHIN": "'<=N'", "$END": "the end",
 }
 
-_parser = Lark(_GRAMMAR, parser="lalr", propagate_positions=True, maybe_placeholders=False)
+_parser = Lark_StandAlone()    # the grammar's LALR tables, built once and stored (.grammar, .standalone)
 
 
 class _Build(Transformer):

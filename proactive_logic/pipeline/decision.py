@@ -20,21 +20,21 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
-from typing import Mapping
+from typing import TYPE_CHECKING, Mapping
 
 from ..model.opportunity import Evaluation, Opportunity, evaluation_from_pool
 from ..engines.reference import ReferenceEngine
-from ..hirr.recognition import (
-    Proposal, Recognition, hirr_opportunity, propose, recognize, recognize_from_observations
-)
 from ..model.system import Atoms, Goal
-from ..hirr.planner import Planner
 from ..limits import DEFAULT_PLANNER, DEFAULT_TIMEOUT
 from ..scenario.spec import Scenario
 from ..scenario.system import ScenarioSystem
 from ..vocabulary import COLLECTIVE, Mode, Source
 from .early import Intention, IntentionModel, early_lookahead, help_action
 from ..engines.protocol import engine_like
+
+if TYPE_CHECKING:         # HIRR (the planner, unified-planning's reader) is imported when a pipeline plans
+    from ..hirr.planner import Planner
+    from ..hirr.recognition import Proposal, Recognition
 
 MODES = tuple(Mode)
 PAPER_MODES = (Mode.HIRR, Mode.EQM, Mode.INTEGRATED)
@@ -121,6 +121,7 @@ class Pipeline:
         self._models: dict[tuple, tuple] = {}
         self.parties = parties(scenario)
         if planners is None:
+            from ..hirr.planner import Planner
             planners = {p.name: Planner(scenario.pddl, p.actions, planner_name, planner_timeout, goals=p.goals)
                         for p in self.parties}
             if planner is not None:
@@ -146,6 +147,7 @@ class Pipeline:
         recognition method (``[hirr] method``); ``cost-difference`` reads the
         party's actions off ``history``, the observed run up to ``state`` (see
         :func:`~proactive_logic.hirr.recognition.observed_actions`)."""
+        from ..hirr.recognition import hirr_opportunity, propose, recognize, recognize_from_observations
         sc = self.scenario
         party = party or self.parties[0]
         planner = self.planners[party.name]

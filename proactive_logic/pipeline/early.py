@@ -51,14 +51,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 from ..errors import ModelError
-from ..hirr.recognition import Recognition
 from ..model.atoms import ground_text, split_atom
 from ..model.des_change import DesChange
 from ..model.system import ActionName, Atoms, ExplicitSystem
 from ..scenario.pddl import PddlModel
 from ..scenario.system import ScenarioSystem, named_slice_of
+
+if TYPE_CHECKING:
+    from ..hirr.recognition import Recognition
 
 
 def help_action(intention: "Intention") -> ActionName:

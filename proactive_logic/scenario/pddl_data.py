@@ -27,7 +27,6 @@ Expressions::
 from __future__ import annotations
 
 import hashlib
-import importlib.metadata
 import json
 import os
 import tempfile
@@ -318,6 +317,7 @@ _SOURCE = b"".join(Path(__file__).with_name(name).read_bytes() for name in ("pdd
 
 
 def _reader_version() -> str:
+    import importlib.metadata      # 20 ms, for the cache key alone
     try:
         return importlib.metadata.version("unified-planning")
     except importlib.metadata.PackageNotFoundError:
