@@ -245,8 +245,8 @@ def engine_options(p: argparse.ArgumentParser, help: str = "which engine compute
                    if show_encoding else argparse.SUPPRESS)
 
 
-def engine_and_json(p: argparse.ArgumentParser) -> None:
-    engine_options(p)
+def engine_and_json(p: argparse.ArgumentParser, help: str = "which engine computes (default: reference)") -> None:
+    engine_options(p, help)
     conventions_option(p)
     solver_timeout_option(p)
     json_option(p)

@@ -15,17 +15,27 @@ from ..model.slice import ExplicitSlice
 from ..progress import Progress
 from ..report.decisions import evaluation_json, evaluation_table
 from ..report.table import fill
-from ..scenario.loading import load, load_scenario
+from ..scenario.loading import load, load_cone, load_scenario
 from ..scenario.system import ScenarioSystem
 from ..vocabulary import count
 from .common import engine_of, lookahead_of, shown, source_of, start_of, write_output
 
 
 def cmd_opps(args: argparse.Namespace) -> int:
-    loaded = load(args.system)
+    # a question at one state of a large indexed file reads its cone; else the file whole (and indexes it)
+    loaded = None if args.all_states else load_cone(args.system, args.state, args.lookahead)
+    loaded = loaded or load(args.system, index=not args.all_states)
     lookahead = lookahead_of(loaded, args)
-    engine = engine_of(loaded, args)
     system = loaded.system
+    every = args.all_states and args.engine in (None, "vector") and _every_state(loaded)
+    if args.engine is None:
+        args.engine = "vector" if every else "reference"
+    engine = engine_of(loaded, args)
+    if every and getattr(engine, "_exact", False):
+        from .every_state import stream
+        states = list(system.slice.states) if isinstance(system, ExplicitSlice) else loaded.all_states()
+        stream(loaded, engine, states, lookahead, args.json, source_of(args, loaded, args.system))
+        return ExitCode.OK
     labels: dict = {}   # a state the system does not name itself: the name the answer gives it
     if args.all_states:  # a slice: the states it was made for (as a scenario's are its named states)
         states = list(system.slice.states) if isinstance(system, ExplicitSlice) else loaded.all_states()
@@ -52,6 +62,14 @@ def cmd_opps(args: argparse.Namespace) -> int:
                     + evaluation_table(loaded, [(labels.get(ev.state, system.label(ev.state)), ev) for ev in evaluations]))
     print(text)
     return ExitCode.OK
+
+
+def _every_state(loaded) -> bool:
+    """Whether ``opps --all-states`` takes every state at once: a large explicit file, stored compactly."""
+    from ..engines.arrays import ARRAY_STATES
+    from ..model.compact import CompactStates
+    return loaded.scenario is None and isinstance(loaded.system.states, CompactStates) and \
+        len(loaded.system.states) >= ARRAY_STATES
 
 
 def cmd_export(args: argparse.Namespace) -> int:
@@ -93,6 +111,9 @@ def cmd_export(args: argparse.Namespace) -> int:
         progress.working_on(f"writing {count(len(exported.states), 'state')}")
         text = dumps_explicit_system(exported)
     write_output(args.output, text)
+    from ..io.explicit_index import INDEX_BYTES, index_text
+    if args.output != "-" and len(text) >= INDEX_BYTES:   # a large file: its index, for questions at a few states
+        index_text(text.encode("utf-8"))
     return ExitCode.OK
 
 

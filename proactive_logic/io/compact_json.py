@@ -41,6 +41,7 @@ from ..model.atoms import _NAME
 from ..model.compact import CompactRelation, CompactStates
 from ..model.system import ExplicitSystem
 from . import explicit_json as slow
+from .explicit_index import INDEX_BYTES, build
 
 _GROUND_TERM = rf"(?:{_NAME}|-?[0-9]+)"
 _GROUND_NAME = re.compile(rf"{_NAME}(?:\({_GROUND_TERM}(?:,{_GROUND_TERM})*\))?")
@@ -79,15 +80,17 @@ class _Fallback(Exception):
     """A bulk check failed: let the reader of small files name the problem."""
 
 
-def parse_compact(buf: bytes, file: str) -> ExplicitSystem | None:
+def parse_compact(buf: bytes, file: str, index: bool = False) -> ExplicitSystem | None:
     """The system in ``buf``, stored compactly; ``None`` when msgspec refuses
     the file or it is not UTF-8 (the caller's reader then reports why).  The cyclic garbage
     collector is paused meanwhile: the millions of objects decoded hold no
-    cycles, and its passes over them took a quarter of the time."""
+    cycles, and its passes over them took a quarter of the time.  ``index``: once
+    read and checked, a large file's index is written to the cache
+    (:mod:`.explicit_index`), for questions at a few states to read their cone."""
     enabled = gc.isenabled()
     gc.disable()
     try:
-        return _parse(buf, file)
+        return _parse(buf, file, index)
     except InputError:
         if len(buf) <= RECHECK_BYTES:
             return None     # of several problems, name the one the reader of small files names first
@@ -99,7 +102,7 @@ def parse_compact(buf: bytes, file: str) -> ExplicitSystem | None:
             gc.enable()
 
 
-def _parse(buf: bytes, file: str) -> ExplicitSystem | None:
+def _parse(buf: bytes, file: str, index: bool = False) -> ExplicitSystem | None:
     try:
         top = _TOP.decode(buf)
     except (msgspec.DecodeError, msgspec.ValidationError):
@@ -131,9 +134,12 @@ def _parse(buf: bytes, file: str) -> ExplicitSystem | None:
     free_run, actions = relations[0], dict(zip(maps, relations[1:]))
     lookahead = slow._lookahead(small, file)
     try:
-        return ExplicitSystem(states, free_run, actions, lookahead, slow.initial_state(small, file), validated=True)
+        system = ExplicitSystem(states, free_run, actions, lookahead, slow.initial_state(small, file), validated=True)
     except ModelError as error:
         raise InputError.from_model(file, error) from None
+    if index and len(buf) >= INDEX_BYTES:
+        build(buf, members)
+    return system
 
 
 def _decode(raw: msgspec.Raw, file: str) -> Any:

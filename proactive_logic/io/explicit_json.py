@@ -116,7 +116,8 @@ def _kind(value: Any) -> str:
     )
 
 
-def parse_explicit_system(text: str | bytes, file: str = "<json>", fast: bool | None = None) -> ExplicitSystem:
+def parse_explicit_system(text: str | bytes, file: str = "<json>", fast: bool | None = None,
+                          index: bool = False) -> ExplicitSystem:
     """The system in ``text``; :class:`InputError` naming the place of the first problem.
 
     Files of :data:`FAST_BYTES` or more (or ``fast=True``) are read by
@@ -129,7 +130,7 @@ def parse_explicit_system(text: str | bytes, file: str = "<json>", fast: bool | 
     if fast:
         from .compact_json import parse_compact
 
-        found = parse_compact(text.encode("utf-8") if isinstance(text, str) else text, file)
+        found = parse_compact(text.encode("utf-8") if isinstance(text, str) else text, file, index)
         if found is not None:
             return found
     if isinstance(text, bytes):
@@ -280,8 +281,9 @@ def _names(targets: Any, file: str, place: str) -> list[str]:
     return [_string(t, file, f"{place}[{i}]") for i, t in enumerate(_list(targets, file, place))]
 
 
-def read_explicit_system(path: Path | str) -> ExplicitSystem:
-    return parse_explicit_system(read_bytes(path), str(path))
+def read_explicit_system(path: Path | str, index: bool = False) -> ExplicitSystem:
+    """The system of a file; ``index``: a large file, once read, gets its index (:mod:`.explicit_index`)."""
+    return parse_explicit_system(read_bytes(path), str(path), index=index)
 
 
 def explicit_system_to_dict(system: ExplicitSystem) -> dict:

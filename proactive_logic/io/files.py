@@ -245,3 +245,15 @@ def output_directory(path: Path | str, create: bool = True) -> Path:
     if not os.access(path, os.W_OK):
         raise InputError(str(path), None, "cannot write in this directory")
     return path
+
+
+def cache_directory() -> Path | None:
+    """Where entries go: ``PROACTIVE_CACHE_DIR``, else ``$XDG_CACHE_HOME/proactive-logic``,
+    else ``~/.cache/proactive-logic``; ``None`` when ``PROACTIVE_CACHE_DIR=off``."""
+    chosen = os.environ.get("PROACTIVE_CACHE_DIR")
+    if chosen == "off":
+        return None
+    if chosen:
+        return Path(chosen)
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "proactive-logic"

@@ -182,14 +182,15 @@ class ExplicitSlice(ExplicitSystem):
                 raise ModelError(f"slice.cut.{name}", f"expected some of {', '.join(CUT_PARTS)}, got {sorted(parts)}")
 
 
-def marked_slice(system: DynamicSystem, roots: Iterable, lookahead: int, names: dict | None = None) -> ExplicitSlice:
+def marked_slice(system: DynamicSystem, roots: Iterable, lookahead: int, names: dict | None = None,
+                 keys_are_names: bool = False) -> ExplicitSlice:
     """:func:`explicit_slice` at ``roots``, as an :class:`ExplicitSlice`: each
     root's successors listed even at ``lookahead`` 0, and every state where
     the slice lists less than ``system`` has marked cut (a state whose
     successors were not asked for but has none, or where no action applies,
-    is listed whole)."""
+    is listed whole; ``keys_are_names``: the system's states are their names, an explicit system's)."""
     walk = _walk_slice(system, roots, lookahead, roots_free_run=True)
-    names = name_unnamed(walk.states, system.atoms, dict(names or {}))
+    names = {s: s for s in walk.states} if keys_are_names else name_unnamed(walk.states, system.atoms, dict(names or {}))
     ordered = _listing_order(walk.states, walk.roots, names)
     cut: dict[StateName, frozenset[str]] = {}
     for s in ordered:

@@ -3,6 +3,8 @@ file, a scenario directory, or a scenario's ``scenario.toml``."""
 
 from __future__ import annotations
 
+import json
+import os
 import shlex
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -92,16 +94,43 @@ class Loaded:
                                  f"without --slice, or a slice at this state with --slice --state {shlex.quote(shown_as)})")
 
 
-def load(path: str | Path) -> Loaded:
+def load(path: str | Path, index: bool = False) -> Loaded:
     """A scenario directory, its ``scenario.toml`` or an explicit-system JSON file,
-    or a built-in example by name (:func:`~proactive_logic.io.resources.resolve`)."""
+    or a built-in example by name (:func:`~proactive_logic.io.resources.resolve`);
+    ``index``: a large explicit file gets its index once read (:mod:`~proactive_logic.io.explicit_index`)."""
     path = resolve(path)
     if not exists(path):
         raise InputError(str(path), None, missing())
     if is_dir(path) or path.suffix == ".toml":
         scenario = read_scenario(path)
         return Loaded(scenario.file, ScenarioSystem(scenario), scenario.lookahead, scenario)
-    system = read_explicit_system(path)
+    system = read_explicit_system(path, index)
+    return Loaded(str(path), system, system.lookahead)
+
+
+def load_cone(path: str | Path, state: str | None, lookahead: int | None) -> Loaded | None:
+    """The K-step cone of ``state`` (``None``: the file's initial state) of a large indexed explicit
+    file (:mod:`~proactive_logic.io.cone`), as a slice; ``None`` when there is no usable index, or
+    ``path`` is not such a file: then :func:`load` it (with ``index=True``)."""
+    path = resolve(path)
+    if not exists(path) or is_dir(path) or path.suffix == ".toml":
+        return None
+    from ..io.explicit_index import INDEX_BYTES, open_index
+    if os.path.getsize(path) < INDEX_BYTES:
+        return None
+    from ..io.cone import read_cone
+    if state is None:
+        index = open_index(path)
+        initial = index.header.get("initial") if index is not None else None
+        if initial is None:
+            return None
+        state = json.loads(initial)
+        if not isinstance(state, str):
+            return None
+    found = read_cone(path, [state], lookahead)
+    if found is None:
+        return None
+    system, K = found
     return Loaded(str(path), system, system.lookahead)
 
 

@@ -35,6 +35,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from ..errors import UnsupportedInput
+from ..io.files import cache_directory
 
 Expr = tuple
 FORMAT_VERSION = "proactive-logic/pddl-data@1"
@@ -290,18 +291,6 @@ def from_json(raw: dict) -> PddlData:
 
 
 # -- the cache ----------------------------------------------------------------------------------------
-def cache_directory() -> Path | None:
-    """Where entries go: ``PROACTIVE_CACHE_DIR``, else ``$XDG_CACHE_HOME/proactive-logic``,
-    else ``~/.cache/proactive-logic``; ``None`` when ``PROACTIVE_CACHE_DIR=off``."""
-    chosen = os.environ.get("PROACTIVE_CACHE_DIR")
-    if chosen == "off":
-        return None
-    if chosen:
-        return Path(chosen)
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "proactive-logic"
-
-
 def cache_key(domain: bytes, problem: bytes) -> str:
     """SHA-256 of both files, the entry format, the sources of this module,
     :mod:`.pddl_fd` and :mod:`.pddl` (which reader, and what turns a parsed problem into data) and
