@@ -234,8 +234,8 @@ def test_every_cell_is_reported_as_it_finishes(scheduler):
 ])
 def test_bad_input_is_one_line_and_exit_2(capsys, tmp_path, monkeypatch, extra, message):
     monkeypatch.chdir(tmp_path)
-    if "--scheduler" not in extra:  # refused before any cluster starts
-        monkeypatch.setattr("proactive_logic.sweeps.cells.run_cells", lambda *a, **k: pytest.fail("a cluster started"))
+    if "--scheduler" not in extra:  # refused before any cell runs
+        monkeypatch.setattr("proactive_logic.sweeps.executors.run", lambda *a, **k: pytest.fail("a cell ran"))
     assert main(["sweep", "hiking", *extra]) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1, err

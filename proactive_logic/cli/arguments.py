@@ -335,8 +335,9 @@ def _sweep(sub) -> None:
     p = subcommand(sub, "sweep", "run or check for every cell of a parameter grid, on Dask, with a heat-map",
                    "For every combination of the --grid values (Des rules by name, HIRR's effect e, the look-ahead "
                    "K, probabilities): the choice of the policy's mode at each state of the scenario's observed run, "
-                   "with --property the verdict on the closed loop, or with --query its exact value. Cells run on Dask (an embedded LocalCluster, or "
-                   "--scheduler); the table does not depend on the workers. docs/sweep.md")
+                   "with --property the verdict on the closed loop, or with --query its exact value. Cells run where the work "
+                   "is best run: in this process, a process pool or Dask (an embedded LocalCluster, or --scheduler; "
+                   "--executor); the table does not depend on the workers. docs/sweep.md")
     scenario_argument(p)
     p.add_argument("--grid", action="append", required=True, metavar="SPEC",
                    help="NAME=LO..HI:N (N steps), K=LO..HI or NAME=V1,V2,...; repeat for more axes "
@@ -354,7 +355,7 @@ def _sweep(sub) -> None:
                                                 "else the one state whose choice is swept")
     p.add_argument("--checker", choices=tuple(Checker),
                    help="with --property (default: as check's). " + described(CHECKER_DOES))
-    cluster_options(p)
+    cluster_options(p, executor=True)
     p.add_argument("-o", "--output", metavar="FILE", help="write the table as FILE.csv or FILE.json "
                                                          "(default: print a text table)")
     p.add_argument("--picture", metavar="FILE", help="draw the heat-map as FILE.svg or FILE.png (one or two parameters)")

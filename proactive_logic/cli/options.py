@@ -252,7 +252,12 @@ def engine_and_json(p: argparse.ArgumentParser, help: str = "which engine comput
     json_option(p)
 
 
-def cluster_options(p: argparse.ArgumentParser) -> None:
+def cluster_options(p: argparse.ArgumentParser, executor: bool = False) -> None:
+    if executor:
+        p.add_argument("--executor", choices=("auto", "in-process", "pool", "dask"), default="auto",
+                       help="where the cells run (default auto: the first cell's CPU time times the cells, the "
+                            "estimated work, decides: under 0.1 s in this process, under 300 s a pool of forked "
+                            "processes, else the embedded Dask cluster; --workers or --scheduler: Dask)")
     p.add_argument("--workers", type=positive_at_most(MAX_WORKERS, "each a process of its own"), metavar="N",
                    help="worker processes of the embedded Dask cluster (default: this machine's cores, at most "
                         "one per cell)")

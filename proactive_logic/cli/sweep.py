@@ -58,13 +58,13 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     total = len(cells_of(axes))
     failed = [0]
     with Progress(total, "sweep") as progress:
-        progress.working_on(f"{count(total, 'cell')} on Dask")
+        progress.working_on(f"{count(total, 'cell')}")
 
         def done(cell, result) -> None:
             failed[0] += result["error"] is not None
             progress.advance(note=f"cell {cell.index} done ({failed[0]} failed)")
 
-        answer = sweep(loaded, q, axes, args.workers, args.scheduler, done)
+        answer = sweep(loaded, q, axes, args.workers, args.scheduler, done, args.executor)
     written = []
     if args.output is not None:
         write_atomically(args.output, _table_text(answer, _table_format(args.output)))
@@ -87,9 +87,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _summary(answer: Sweep) -> str:
-    where = answer.scheduler or "an embedded LocalCluster"
     return fill(f"{answer.scenario}: {count(len(answer.cells), 'cell')}, {count(len(answer.failed), 'failed', 'failed')}; "
-                f"{count(answer.workers, 'worker')} ({where})")
+                f"{answer.where()}")
 
 
 def _failures(answer: Sweep, written: list[str]) -> str:
@@ -134,5 +133,5 @@ def text_table(answer: Sweep) -> str:
     what = (f"{q.property}: policy {q.policy}, from {q.start}" if q.property is not None
             else f"the choice of policy {q.policy} at {', '.join(answer.states)}")
     head = fill(f"{answer.scenario}: {what}; {count(len(answer.cells), 'cell')}, "
-                f"{count(len(answer.failed), 'failed', 'failed')}, {count(answer.workers, 'worker')}")
+                f"{count(len(answer.failed), 'failed', 'failed')}, {answer.where()}")
     return head + "\n" + render(headers, rows, keep=tuple(range(len(names))))

@@ -30,7 +30,8 @@ from ..errors import ExitCode, InputError, ProactiveError, one_line
 from ..ltlf.syntax import parse
 from ..loop.queries import parse_query
 from ..pipeline.activity import decision_activity
-from .cluster import Crashed, run_cells
+from . import executors
+from .cluster import Crashed
 from ..pipeline.decision import Pipeline
 from ..scenario.loading import Loaded, load_scenario
 from ..scenario.system import ScenarioSystem
@@ -128,6 +129,18 @@ class Sweep:
     workers: int = 0
     scheduler: str | None = None
     states: list[str] = field(default_factory=list)
+    executor: str = "dask"         # where the cells ran (:mod:`.executors`)
+    usage: list = field(default_factory=list)   # each worker's CPU seconds and peak memory (executors.Usage)
+
+    def where(self) -> str:
+        """The workers in words, with what they spent."""
+        kind = {"in-process": "in this process", "pool": "a process pool",
+                "dask": self.scheduler or "an embedded Dask cluster"}[self.executor]
+        if not self.usage:
+            return f"{self.workers} worker{'s' if self.workers != 1 else ''} ({kind})"
+        cpu = ", ".join(f"{u.cpu_seconds:.1f}" for u in self.usage)
+        memory = ", ".join(f"{u.max_rss_mb:.0f}" for u in self.usage)
+        return f"{self.workers} worker{'s' if self.workers != 1 else ''} ({kind}; CPU {cpu} s; peak memory {memory} MB)"
 
     @property
     def checker(self) -> str | None:
@@ -156,7 +169,10 @@ class Sweep:
                        "exit_code": r.get("exit_code") if r["error"] is not None else None}
                       for c, r in zip(self.cells, self.results)],
             "failed": len(self.failed), "complete": not self.failed, "workers": self.workers,
-            "scheduler": self.scheduler,
+            "scheduler": self.scheduler, "executor": self.executor,
+            # what each worker process spent (this process for in-process): CPU seconds, peak memory
+            "worker_usage": [{"cpu_seconds": round(u.cpu_seconds, 3), "max_rss_mb": round(u.max_rss_mb, 1)}
+                             for u in self.usage],
         }
 
     def csv_rows(self) -> list[list[str]]:
@@ -343,8 +359,8 @@ def _chosen(loaded: Loaded, decision) -> dict | None:
 
 # -- every cell ----------------------------------------------------------------------------
 def sweep(loaded: Loaded, q: Question, axes: list[Axis], workers: int | None = None, scheduler: str | None = None,
-          on_done: Callable[[Cell, dict], None] | None = None) -> Sweep:
-    """Every cell of the grid (on Dask, :func:`~proactive_logic.sweeps.cluster.run_cells`), in order."""
+          on_done: Callable[[Cell, dict], None] | None = None, executor: str = "auto") -> Sweep:
+    """Every cell of the grid, in order, where :mod:`.executors` sizes them to run."""
     assert loaded.scenario is not None
     cells = cells_of(axes)
     states = run_states(loaded, q) if q.property is None else []
@@ -353,9 +369,9 @@ def sweep(loaded: Loaded, q: Question, axes: list[Axis], workers: int | None = N
         if on_done is not None:
             on_done(cells[i], _result(result))
 
-    ran = run_cells(sweep_cell, [(q, c.values) for c in cells], workers, scheduler, done)
+    ran, way, usage = executors.run(sweep_cell, [(q, c.values) for c in cells], workers, scheduler, executor, done)
     return Sweep(q, loaded.scenario.name, loaded.scenario.file, axes, cells, [_result(r) for r in ran.results],
-                 ran.workers, ran.scheduler, states)
+                 ran.workers, ran.scheduler, states, way, usage)
 
 
 def _result(result) -> dict:

@@ -37,7 +37,7 @@ import sys
 import tempfile
 import threading
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
@@ -74,6 +74,7 @@ class Ran:
     results: list
     workers: int
     scheduler: str | None   # the address given, or None for the embedded cluster
+    usage: list = field(default_factory=list)   # with ``measured``: each chunk's worker usage (executors.Usage)
 
 
 def default_workers(cells: int) -> int:
@@ -86,11 +87,13 @@ def default_workers(cells: int) -> int:
 
 
 def run_cells(task: Callable[..., Any], cells: Sequence[tuple], workers: int | None = None,
-              scheduler: str | None = None, on_done: Callable[[int, Any], None] | None = None) -> Ran:
+              scheduler: str | None = None, on_done: Callable[[int, Any], None] | None = None,
+              measured: bool = False) -> Ran:
     """``task(*cell)`` for every cell, on the embedded cluster (``workers``
     processes, default :func:`default_workers`) or on the one whose scheduler
     is at ``scheduler`` (``tcp://host:port``); ``on_done(index, result)`` as
-    each finishes, in the order they finish."""
+    each finishes, in the order they finish; ``measured``: with each worker's
+    CPU time and peak memory (:func:`~.executors.measured_chunk`)."""
     if workers is not None and scheduler is not None:
         raise InputError(None, "--workers", "sets the embedded cluster's workers; the cluster at --scheduler has its own")
     results: list = [None] * len(cells)
@@ -118,8 +121,11 @@ def run_cells(task: Callable[..., Any], cells: Sequence[tuple], workers: int | N
         token = os.urandom(6).hex()  # this run's tasks apart from any other on a shared cluster
         size = -(-len(cells) // min(MAX_TASKS, TASKS_PER_WORKER * max(1, workers)))
         chunks = [list(range(start, min(start + size, len(cells)))) for start in range(0, len(cells), size)]
-        submitted = client.map(run_chunk, [task] * len(chunks), [[cells[i] for i in chunk] for chunk in chunks],
+        from .executors import measured_chunk
+        submitted = client.map(measured_chunk if measured else run_chunk, [task] * len(chunks),
+                               [[cells[i] for i in chunk] for chunk in chunks],
                                key=[f"proactive-{token}-{n}" for n in range(len(chunks))], pure=False)
+        usage: list = []
         futures = {future: chunk for future, chunk in zip(submitted, chunks)}
         for future, answer in distributed.as_completed(submitted, loop=client.loop, with_results=True,
                                                        raise_errors=False):
@@ -129,13 +135,16 @@ def run_cells(task: Callable[..., Any], cells: Sequence[tuple], workers: int | N
                 crash = Crashed(one_line(f"the task did not return: {type(answer).__name__}: {answer}"),
                                 ExitCode.SOLVER_FAILURE if lost else ExitCode.INTERNAL)
                 answer = [crash] * len(chunk)
+            elif measured:
+                answer, used = answer
+                usage.append(used)
             for i, result in zip(chunk, answer):
                 results[i] = result
                 if on_done is not None:
                     on_done(i, result)
         del submitted, futures
         done = True
-        return Ran(results, workers, scheduler)
+        return Ran(results, workers, scheduler, usage)
     finally:
         try:
             if host is not None and not done:
