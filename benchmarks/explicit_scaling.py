@@ -7,10 +7,11 @@ For each size a layered system (benchmarks/eqm_scaling.py: branching 3, 20
 action schemes, 10 layers, Des in hundredths) is written as explicit-system
 JSON to a temporary directory (streamed, not timed); then, each in a fresh
 child process, ``proactive opps FILE --state l0_0 -K 6 --json`` end to end
-(wall time and peak memory, from the child's rusage), and the same query
-with the reader of small files (``PROACTIVE_READER=small``, the baseline;
-skipped past ``--small-limit`` states).  Times are medians of ``--runs``
-with the range; the two answers are compared.
+(CPU time and peak memory, from the child's rusage): the first time (the
+whole file read and indexed, issue 34), then interleaved through the index
+(the K-step cone) and with the cache off (the whole file read: the baseline);
+and ``--all-states --json`` (every state at once, streamed).  Times are
+medians of ``--runs`` with the range; every answer is compared.
 """
 
 from __future__ import annotations
@@ -64,18 +65,23 @@ def write_layered(path: Path, states: int, branching: int = 3, actions: int = 20
         out.write(f'}},\n "lookahead": {lookahead}}}\n')
 
 
-def child(file: Path, small: bool) -> dict:
-    env = dict(os.environ, PROACTIVE_READER="small" if small else "")
-    code = ("import resource, sys, time; t = time.perf_counter(); from proactive_logic.cli.dispatch import main; "
-            f"rc = main(['opps', {str(file)!r}, '--state', 'l0_0', '--json']); "
-            "w = time.perf_counter() - t; "
-            "print('\\n@@', rc, w, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, file=sys.stderr)")
+def child(file: Path, argv: list[str], env: dict, keep: bool = True) -> dict:
+    """One fresh ``proactive opps FILE ARGV``: its CPU time (user + system), wall time, peak memory
+    (this child's own rusage) and answer (``keep=False``: its size only -- an answer of a gigabyte
+    held here would be counted in every later child's peak, which Linux starts at its parent's)."""
+    environment = dict(os.environ, PYTHONPATH=str(ROOT), **env)
     start = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
-    wall = time.perf_counter() - start
-    tail = proc.stderr.rsplit("@@", 1)[-1].split()
-    return {"wall": wall, "rc": int(tail[0]) if tail else proc.returncode,
-            "rss_mb": int(tail[2]) / 1024 if len(tail) > 2 else None, "out": proc.stdout}
+    with tempfile.TemporaryFile() as out:
+        proc = subprocess.Popen([sys.executable, "-m", "proactive_logic", "opps", str(file), *argv], stdout=out,
+                                stderr=subprocess.DEVNULL, env=environment)
+        _, status, usage = os.wait4(proc.pid, 0)
+        wall = time.perf_counter() - start
+        out.seek(0, 2)
+        size = out.tell()
+        out.seek(0)
+        text = out.read() if keep else str(size)
+    return {"cpu": usage.ru_utime + usage.ru_stime, "wall": wall, "rss_mb": usage.ru_maxrss / 1024,
+            "rc": os.waitstatus_to_exitcode(status), "out": text}
 
 
 def cell(values) -> str:
@@ -86,30 +92,37 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--states", type=int, nargs="+", default=[100_000, 1_000_000])
     ap.add_argument("--runs", type=int, default=3)
-    ap.add_argument("--small-limit", type=int, default=100_000, help="largest size read with the small-file reader too")
+    ap.add_argument("--all-states-up-to", type=int, default=100_000, help="largest size asked --all-states")
     args = ap.parse_args(argv)
-    print(f"opps FILE --state l0_0 -K 6 --json, fresh process per run, medians of {args.runs} (range)")
-    print(f"{'states':>9} {'file MB':>8} {'reader':>8} {'wall s':>20} {'peak MB':>9} {'small/compact':>14}")
+    one = ["--state", "l0_0", "--json"]
+    print(f"proactive opps FILE, fresh process per run, CPU s medians of {args.runs} (range), peak MB")
+    print("| states | file MB | question | CPU s | peak MB | / cone |")
+    print("|---:|---:|---|---:|---:|---:|")
     with tempfile.TemporaryDirectory() as tmp:
         for n in args.states:
             path = Path(tmp) / f"layered-{n}.json"
             write_layered(path, n)
             size = path.stat().st_size / 1e6
-            results = {}
-            for reader in ("compact", "small"):
-                if reader == "small" and n > args.small_limit:
-                    continue
-                runs = [child(path, reader == "small") for _ in range(args.runs)]
-                assert all(r["rc"] == 0 for r in runs), runs[0]
-                results[reader] = runs
-            outs = {json.loads(r[0]["out"])["chosen"]["degree"] for r in results.values()}
-            assert len(outs) == 1, outs
-            for reader, runs in results.items():
-                ratio = ""
-                if reader == "small":
-                    ratio = f"{statistics.median(r['wall'] for r in runs) / statistics.median(r['wall'] for r in results['compact']):.1f}x"
-                print(f"{n:>9} {size:>8.0f} {reader:>8} {cell([r['wall'] for r in runs]):>20} "
-                      f"{max(r['rss_mb'] for r in runs):>9.0f} {ratio:>14}", flush=True)
+            cache = Path(tmp) / f"cache-{n}"
+            first = child(path, one, {"PROACTIVE_CACHE_DIR": str(cache)})          # reads it whole, indexes it
+            whole, cone = [], []
+            for _ in range(args.runs):                                              # interleaved
+                whole.append(child(path, one, {"PROACTIVE_CACHE_DIR": "off"}))
+                cone.append(child(path, one, {"PROACTIVE_CACHE_DIR": str(cache)}))
+            answers = {json.loads(r["out"])["chosen"]["degree"] for r in [first, *whole, *cone]}
+            assert len(answers) == 1 and all(r["rc"] == 0 for r in [first, *whole, *cone]), answers
+            m = statistics.median(r["cpu"] for r in cone)
+            rows = [("`--state l0_0`, the cone through the index", cone),
+                    ("`--state l0_0`, the whole file (no cache: the baseline)", whole),
+                    ("`--state l0_0`, the first time (the whole file read, then indexed)", [first])]
+            if n <= args.all_states_up_to:
+                rows.append(("`--all-states --json` (every state at once, streamed)",
+                             [child(path, ["--all-states", "--json"], {"PROACTIVE_CACHE_DIR": str(cache)}, False)
+                              for _ in range(args.runs)]))
+            for what, runs in rows:
+                print(f"| {n:,} | {size:.0f} | {what} | {cell([r['cpu'] for r in runs])} | "
+                      f"{max(r['rss_mb'] for r in runs):.0f} | {statistics.median(r['cpu'] for r in runs) / m:.1f}x |",
+                      flush=True)
     return 0
 
 

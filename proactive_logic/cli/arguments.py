@@ -42,10 +42,8 @@ def _opps(sub) -> None:
                                                     "u and 8 digits, or {atoms}; default: the initial state)")
     which.add_argument("--all-states", action="store_true", help="every state (a scenario's named states)")
     lookahead_option(p)
-    engine_and_json(p, "which engine computes (default: reference; with --all-states on an explicit "
-                       "file of 10,000 states or more, vector: every state at once by arrays, the answer "
-                       "streamed)")
-    # --all-states on a large explicit file (10,000 states or more): every state at once, streamed
+    engine_and_json(p, "which engine computes (default: reference; with --all-states on an explicit file of "
+                       "10,000 states or more, vector: every state at once by arrays, the answer streamed)")
     p.set_defaults(func=command("systems", "cmd_opps"), engine=None)
 
 

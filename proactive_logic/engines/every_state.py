@@ -106,23 +106,28 @@ class EveryState:
             table[a, rows] = np.where(found == _HIGH, e._inf_empty, found)
         return table
 
-    def tables(self) -> tuple[np.ndarray, np.ndarray]:
-        """degrees and benefits, shape (rows of pool_indices, actions, states)."""
+    def tables(self, part: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """degrees and benefits, shape (rows of pool_indices, actions, states of ``part``: all if None)."""
         e = self.engine
-        R, A, n = len(self.indices), len(e.actions), self.n
+        if part is None:
+            part = np.arange(self.n)
+        if not hasattr(self, "_bnf"):
+            self._bnf = [self._bnf_k(k) for k in range(1, self.K + 1)]
+        R, A, n = len(self.indices), len(e.actions), len(part)
         degrees = np.zeros((R, A, n), dtype=np.int64)
         benefits = np.zeros_like(degrees)
-        undes = self.undes[None, :]
-        degrees[0], benefits[0] = np.minimum(self.bnf0, undes), self.bnf0
+        undes = self.undes[None, part]
+        bnf0 = self.bnf0[:, part]
+        degrees[0], benefits[0] = np.minimum(bnf0, undes), bnf0
         sup, inf = e._sup_empty, e._inf_empty
         for k in range(1, self.K + 1):
-            level, row = self.levels[k - 1], 1 + 6 * (k - 1)
+            level, row = {key: value[..., part] for key, value in self.levels[k - 1].items()}, 1 + 6 * (k - 1)
             some = level["some"][None, :]
             max_b, min_b = np.where(some, level["max_b"], sup), np.where(some, level["min_b"], inf)
             max_m, min_m = np.where(some, level["max_m"], sup), np.where(some, level["min_m"], inf)
             max_u = np.where(level["some"], level["max_u"], sup)[None, :]
             min_u = np.where(level["some"], level["min_u"], inf)[None, :]
-            bnf_k = self._bnf_k(k)
+            bnf_k = self._bnf[k - 1][:, part]
             degrees[row], benefits[row] = np.minimum(max_b, undes), max_b           # Opp_1
             degrees[row + 1], benefits[row + 1] = np.minimum(min_b, undes), min_b   # Opp_2
             degrees[row + 2], benefits[row + 2] = max_m, max_b                      # Opp_3
@@ -132,15 +137,15 @@ class EveryState:
         return degrees, benefits
 
     def ranked(self, states: np.ndarray, chunk: int = 2_000) -> Iterator[Ranked]:
-        """The inferred opportunities of ``states`` (indices), best first, a chunk at a time."""
-        degrees, benefits = self.tables()
+        """The inferred opportunities of ``states`` (indices), best first, a chunk at a time (the
+        degree tables are made a chunk at a time too)."""
         kinds = np.array([kind for kind, _ in self.indices], dtype=np.int64)
         ks = np.array([k for _, k in self.indices], dtype=np.int64)
         names = self.engine.actions
         action_rank = np.argsort(np.argsort(np.array(names, dtype=object)))
         for at in range(0, len(states), chunk):
             part = states[at:at + chunk]
-            deg, ben = degrees[:, :, part], benefits[:, :, part]
+            deg, ben = self.tables(part)
             r, c, s = np.nonzero(deg > 0)
             dv, bv = deg[r, c, s], ben[r, c, s]
             order = np.lexsort((action_rank[c], ks[r], -bv, kinds[r], -dv, s))
