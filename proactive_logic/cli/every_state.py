@@ -21,8 +21,7 @@ import numpy as np
 
 from ..engines.arrays import ArrayEngine
 from ..engines.every_state import EveryState
-from ..exact import format_degree
-from ..exact import format_decimal
+from ..exact import format_decimal, format_degree
 from ..model.opportunity import Opportunity
 from ..pipeline.activity import activity
 from ..report.table import fill

@@ -77,6 +77,7 @@ class EveryState:
         for _ in range(lookahead):
             level = self._next(level)
             self.levels.append(level)
+        self.bnf = [self._bnf_k(k) for k in range(1, lookahead + 1)]   # Bnf(a, s, k), k = 1..K
 
     def _next(self, level: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         offsets, targets = self._free
@@ -111,8 +112,6 @@ class EveryState:
         e = self.engine
         if part is None:
             part = np.arange(self.n)
-        if not hasattr(self, "_bnf"):
-            self._bnf = [self._bnf_k(k) for k in range(1, self.K + 1)]
         R, A, n = len(self.indices), len(e.actions), len(part)
         degrees = np.zeros((R, A, n), dtype=np.int64)
         benefits = np.zeros_like(degrees)
@@ -127,7 +126,7 @@ class EveryState:
             max_m, min_m = np.where(some, level["max_m"], sup), np.where(some, level["min_m"], inf)
             max_u = np.where(level["some"], level["max_u"], sup)[None, :]
             min_u = np.where(level["some"], level["min_u"], inf)[None, :]
-            bnf_k = self._bnf[k - 1][:, part]
+            bnf_k = self.bnf[k - 1][:, part]
             degrees[row], benefits[row] = np.minimum(max_b, undes), max_b           # Opp_1
             degrees[row + 1], benefits[row + 1] = np.minimum(min_b, undes), min_b   # Opp_2
             degrees[row + 2], benefits[row + 2] = max_m, max_b                      # Opp_3

@@ -152,8 +152,9 @@ class GroundTask:
             return list(found[0]), list(found[1])
         gp: list[int] = []
         gn: list[int] = []
-        if all(normalize_atom(a) in self.atom_index for a in (*key[0], *key[1])):
-            gp, gn = [self.atom_index[normalize_atom(a)] for a in key[0]], [self.atom_index[normalize_atom(a)] for a in key[1]]
+        pos, neg = [normalize_atom(a) for a in key[0]], [normalize_atom(a) for a in key[1]]
+        if all(a in self.atom_index for a in (*pos, *neg)):
+            gp, gn = [self.atom_index[a] for a in pos], [self.atom_index[a] for a in neg]
             self._goals[key] = (tuple(gp), tuple(gn))
             return gp, gn
         st = _Normalised(state)

@@ -115,10 +115,10 @@ class IndexedSystem:
         return self.state(s).des
 
 
-def read_cone(path: Path | str, roots: list[str], lookahead: int | None) -> tuple[ExplicitSlice, int] | None:
-    """The slice EqM needs at ``roots`` (state names) with look-ahead ``lookahead`` (``None``: the
-    file's), and that look-ahead; ``None`` when the file has no usable index or a root is not one of
-    its states (the caller reads the file whole and says why)."""
+def read_cone(path: Path | str, root: str | None, lookahead: int | None) -> ExplicitSlice | None:
+    """The slice EqM needs at ``root`` (a state's name; ``None``: the file's initial state) with
+    look-ahead ``lookahead`` (``None``: the file's); ``None`` when the file has no usable index, or
+    no such state (the caller reads the file whole and says why)."""
     index = open_index(path)
     if index is None:
         return None
@@ -127,18 +127,22 @@ def read_cone(path: Path | str, roots: list[str], lookahead: int | None) -> tupl
     try:
         top = {k: small._loads(header[k], file) for k in ("lookahead", "horizon", "initial") if k in header}
         K = lookahead if lookahead is not None else small._lookahead(top, file)
+        initial = small.initial_state(top, file)
+        root = root if root is not None else initial
+        if root is None:
+            return None
         with open(path, "rb") as handle:
             system = IndexedSystem(index, handle)
-            for r in roots:
-                system.state(r)
+            system.state(root)
             # the slice's walk asks what IndexedSystem answers: actions, successors, results, atoms, des
-            cone = marked_slice(system, roots, K, keys_are_names=True)  # type: ignore[arg-type]
-        initial = small.initial_state(top, file)
-    except (_Stale, OSError, UnicodeDecodeError, ValueError, TypeError):
+            cone = marked_slice(system, [root], K, keys_are_names=True)  # type: ignore[arg-type]
+    except (_Stale, OSError, UnicodeDecodeError, ValueError, TypeError, InputError):
         return None
     except ModelError as error:
         raise InputError.from_model(file, error) from None
+    finally:
+        index.close()
     if initial is None or initial not in cone.states:
-        return cone, K
+        return cone
     return ExplicitSlice(dict(cone.states), dict(cone.free_run), dict(cone.action_map), K, initial,
-                         slice=cone.slice), K
+                         slice=cone.slice)

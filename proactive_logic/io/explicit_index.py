@@ -46,9 +46,14 @@ def _members(buf) -> dict:
 _CHUNK = 1 << 22
 
 
+def _digest(data: bytes = b""):
+    """The digest that keys an index: BLAKE2b, 20 bytes."""
+    return hashlib.blake2b(data, digest_size=20)
+
+
 def file_digest(path: Path | str) -> str:
-    """BLAKE2b of the file's bytes, read in chunks (the file is not held in memory)."""
-    digest = hashlib.blake2b(digest_size=20)
+    """:func:`_digest` of the file's bytes, read in chunks (the file is not held in memory)."""
+    digest = _digest()
     with open(path, "rb") as handle:
         while chunk := handle.read(_CHUNK):
             digest.update(chunk)
@@ -68,24 +73,25 @@ def build(buf: bytes, members: dict, digest: str | None = None) -> None:
     """Write the index of ``buf`` (a file the compact reader has just read whole and checked;
     ``members``: its top-level sections as msgspec raw slices of ``buf``) to the cache, if there
     is one; any failure to write only costs time."""
-    entry = _entry(digest or hashlib.blake2b(buf, digest_size=20).hexdigest())
+    entry = _entry(digest or _digest(buf).hexdigest())
     if entry is None or entry.exists():
         return
-    names = list(_members(members["states"]))
+    states = _members(members["states"])
+    names = list(states)
     number = {n: i for i, n in enumerate(names)}
     hashes = np.fromiter(map(name_hash, names), dtype=np.uint64, count=len(names))
     order = np.argsort(hashes, kind="stable")
     if len(names) and np.any(hashes[order][1:] == hashes[order][:-1]):
         return                                   # two names with one digest: no index, the file is read whole
-    sections = [("states", members["states"])]
+    sections: list[tuple[str, object, dict | None]] = [("states", members["states"], states)]
     if "free_run" in members:
-        sections.append(("free_run", members["free_run"]))
+        sections.append(("free_run", members["free_run"], None))
     if "actions" in members:
-        sections += [(f"actions.{a}", raw) for a, raw in _members(members["actions"]).items()]
-    rows = np.stack([_ranges(buf, raw, number, name != "states") for name, raw in sections], axis=1)
+        sections += [(f"actions.{a}", raw, None) for a, raw in _members(members["actions"]).items()]
+    rows = np.stack([_ranges(buf, raw, decoded, number, name != "states") for name, raw, decoded in sections], axis=1)
     arrays = [hashes[order], order.astype(np.int64), rows]
     header = {"format": FORMAT, "digest": entry.stem, "size": len(buf), "states": len(names),
-              "sections": [name for name, _ in sections],
+              "sections": [name for name, _, _ in sections],
               **{k: bytes(members[k]).decode("utf-8") for k in ("lookahead", "horizon", "initial") if k in members}}
     head = (json.dumps(header) + "\n").encode("utf-8")
     head += b" " * (-len(head) % 8)
@@ -110,14 +116,15 @@ def index_text(buf: bytes) -> None:
     build(buf, _members(buf))
 
 
-def _ranges(buf: bytes, raw, number: dict, relation: bool) -> np.ndarray:
-    """``start << 24 | length`` of each state's entry value in ``raw`` (a section of ``buf``)."""
+def _ranges(buf: bytes, raw, members: dict | None, number: dict, relation: bool) -> np.ndarray:
+    """``start << 24 | length`` of each state's entry value in ``raw`` (a section of ``buf``;
+    ``members``: its members decoded already, or ``None``)."""
     out = np.full(len(number), -1, dtype=np.int64)
     section = bytes(raw)
     base = _address(raw) - _address(buf)          # msgspec's raw values are slices of the buffer it read
     if not 0 <= base <= len(buf) - len(section) or buf[base:base + len(section)] != section:
         raise ValueError("a section is not where the reader found it")
-    members = _members(section)
+    members = _members(section) if members is None else members
     if relation and members:
         # a relation's values are lists of names, which hold no ':', '[' or ']' (the reader checked
         # them): the i-th colon ends the i-th key, the next '[' opens its value, the next ']' closes it
@@ -162,6 +169,9 @@ class Index:
         i = int(np.searchsorted(self.hashes, h))
         return int(self.numbers[i]) if i < len(self.hashes) and self.hashes[i] == h else None
 
+    def close(self) -> None:
+        self.handle.close()  # type: ignore[attr-defined]
+
     def row(self, state: int) -> np.ndarray:
         """``start << 24 | length`` of the state's entry in each section (-1: none)."""
         width = 8 * len(self.sections)
@@ -193,17 +203,20 @@ def open_index(path: Path | str) -> Index | None:
         if entry_path is None or not entry_path.exists():
             return None
         handle = open(entry_path, "rb")
+    except OSError:
+        return None
+    try:
         line = handle.readline(1 << 16)
         header = json.loads(line)
         n, sections = int(header["states"]), tuple(header["sections"])
         offset = len(line) + (-len(line) % 8)
-        if header.get("format") != FORMAT or header.get("digest") != entry_path.stem or header.get("size") != size \
-                or os.path.getsize(entry_path) != offset + 8 * n * (2 + len(sections)) or sections[:1] != ("states",):
-            handle.close()
-            return None
-        handle.seek(offset)
-        hashes = np.frombuffer(handle.read(8 * n), dtype="<u8")
-        numbers = np.frombuffer(handle.read(8 * n), dtype="<i8")
-        return Index(str(path), header, hashes, numbers, offset + 16 * n, sections, handle)
+        if header.get("format") == FORMAT and header.get("digest") == entry_path.stem and header.get("size") == size \
+                and os.path.getsize(entry_path) == offset + 8 * n * (2 + len(sections)) and sections[:1] == ("states",):
+            handle.seek(offset)
+            hashes = np.frombuffer(handle.read(8 * n), dtype="<u8")
+            numbers = np.frombuffer(handle.read(8 * n), dtype="<i8")
+            return Index(str(path), header, hashes, numbers, offset + 16 * n, sections, handle)
     except (OSError, ValueError, KeyError, TypeError):
-        return None
+        pass
+    handle.close()                       # it does not read back: not believed
+    return None

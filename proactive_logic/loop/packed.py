@@ -85,14 +85,8 @@ class _Expansions:
         at = self.offset[i]
         if at < 0:
             return None
-        flat, n = self.flat, self.flat[at]
-        steps, ends = [], []
-        for k in range(at + 1, at + 1 + 2 * n, 2):
-            if flat[k + 1] == END:
-                ends.append(flat[k])
-            else:
-                steps.append((flat[k], flat[k + 1]))
-        return steps, ends
+        n = self.flat[at]
+        return split(zip(self.flat[at + 1:at + 1 + 2 * n:2], self.flat[at + 2:at + 2 + 2 * n:2]))
 
     def put(self, i: int, pairs: list[tuple[int, int]]) -> None:
         self.offset[i] = len(self.flat)
@@ -101,6 +95,17 @@ class _Expansions:
             self.flat.append(o)
             self.flat.append(j)
         self.count += 1
+
+
+def split(pairs) -> tuple[list[tuple[int, int]], list[int]]:
+    """Steps ``(outcome, successor)`` and ends (outcomes whose successor is :data:`END`)."""
+    steps, ends = [], []
+    for o, j in pairs:
+        if j == END:
+            ends.append(o)
+        else:
+            steps.append((o, j))
+    return steps, ends
 
 
 class _Numbered:
@@ -134,9 +139,9 @@ class _Numbered:
     def expand(self, i: int) -> tuple[list[tuple[int, int]], list[int]]:
         found = self._expansions.get(i)
         if found is None:
-            self._expansions.put(i, self._pairs(i))
-            found = self._expansions.get(i)
-            assert found is not None
+            pairs = self._pairs(i)
+            self._expansions.put(i, pairs)
+            found = split(pairs)
             n = self._expansions.count
             if self.on_expand is not None and (n & (n - 1) == 0 or n % 1024 == 0):
                 self.on_expand(n)

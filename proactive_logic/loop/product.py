@@ -43,7 +43,6 @@ from __future__ import annotations
 
 import time
 from array import array
-from functools import cache
 from collections import deque
 
 from ..deadline import Deadline
@@ -75,6 +74,7 @@ class Product:
         self.finite: tuple[int, int] | None = None              # (node, the end's outcome)
         self.settled: int | None = None                         # the first node with no obligation left
         self.stopped_early = False                              # a violation ended the search before the product did
+        self._may_cycle: bool | None = None
         self._node(0, self._q_number(automaton.initial), 0, -1, -1)
         self.deadline = deadline
         self._build(deadline, stop_at_violation)
@@ -146,9 +146,13 @@ class Product:
             out.extend((self._index[j * WIDTH + q], case.fulfils, o) for o, j in pairs)
         return out
 
-    @cache
     def may_cycle(self) -> bool:
-        """Whether the expanded states have a cycle (no cycle: no accepting one either)."""
+        """Whether the expanded states have a cycle (no cycle: no accepting one either); asked once."""
+        if self._may_cycle is None:
+            self._may_cycle = self._has_cycle()
+        return self._may_cycle
+
+    def _has_cycle(self) -> bool:
         steps = self.steps
 
         def successors(i: int) -> list[int]:

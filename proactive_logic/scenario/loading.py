@@ -3,7 +3,6 @@ file, a scenario directory, or a scenario's ``scenario.toml``."""
 
 from __future__ import annotations
 
-import json
 import os
 import shlex
 from dataclasses import dataclass, field
@@ -115,23 +114,12 @@ def load_cone(path: str | Path, state: str | None, lookahead: int | None) -> Loa
     path = resolve(path)
     if not exists(path) or is_dir(path) or path.suffix == ".toml":
         return None
-    from ..io.explicit_index import INDEX_BYTES, open_index
+    from ..io.explicit_index import INDEX_BYTES
     if os.path.getsize(path) < INDEX_BYTES:
         return None
     from ..io.cone import read_cone
-    if state is None:
-        index = open_index(path)
-        initial = index.header.get("initial") if index is not None else None
-        if initial is None:
-            return None
-        state = json.loads(initial)
-        if not isinstance(state, str):
-            return None
-    found = read_cone(path, [state], lookahead)
-    if found is None:
-        return None
-    system, K = found
-    return Loaded(str(path), system, system.lookahead)
+    system = read_cone(path, state, lookahead)
+    return None if system is None else Loaded(str(path), system, system.lookahead)
 
 
 def load_scenario(path: str | Path | None) -> Loaded:

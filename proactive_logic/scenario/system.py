@@ -144,7 +144,7 @@ class ScenarioSystem:
         return found
 
     def _free_run_step(self, state: Atoms) -> frozenset[Atoms]:
-        return frozenset(successor for successor, _ in self.labelled_successors(state))
+        return frozenset((state - removed) | added for removed, added, _ in self.free_run_changes(state))
 
     def labelled_successors(self, state: Atoms) -> tuple[tuple[Atoms, frozenset[str]], ...]:
         """Each free-run choice at ``state``: its successor and the human actions

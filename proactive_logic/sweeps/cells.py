@@ -36,7 +36,7 @@ from ..pipeline.decision import Pipeline
 from ..scenario.loading import Loaded, load_scenario
 from ..scenario.system import ScenarioSystem
 from ..scenario.values import Parameter, grid, shown_value, with_values
-from ..vocabulary import Checker, EngineName, Mode, PolicyName
+from ..vocabulary import Checker, EngineName, Mode, PolicyName, count
 from ..loop.check import check, check_vocabulary, mentions_intention
 from ..loop.closed_loop import Policy, loop_of
 
@@ -137,10 +137,10 @@ class Sweep:
         kind = {"in-process": "in this process", "pool": "a process pool",
                 "dask": self.scheduler or "an embedded Dask cluster"}[self.executor]
         if not self.usage:
-            return f"{self.workers} worker{'s' if self.workers != 1 else ''} ({kind})"
+            return f"{count(self.workers, 'worker')} ({kind})"
         cpu = ", ".join(f"{u.cpu_seconds:.1f}" for u in self.usage)
         memory = ", ".join(f"{u.max_rss_mb:.0f}" for u in self.usage)
-        return f"{self.workers} worker{'s' if self.workers != 1 else ''} ({kind}; CPU {cpu} s; peak memory {memory} MB)"
+        return f"{count(self.workers, 'worker')} ({kind}; CPU {cpu} s; peak memory {memory} MB)"
 
     @property
     def checker(self) -> str | None:
