@@ -136,3 +136,24 @@ def test_a_product_node_costs_a_few_hundred_bytes(scenarios):
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     assert verdict.whole_loop and peak / verdict.decision_states < 2_000, (peak, verdict.decision_states)
+
+
+def test_eqm_decides_once_per_view_and_check_all_shares_its_loops(scenarios):
+    """Item 2: the policy's choice is computed once per view of a state, for every product node and
+    every property; check --all asks one loop per (policy, K, intentions observed)."""
+    import argparse
+    from proactive_logic.cli.check import Loops
+
+    loaded, start, _, _ = scenarios("generated-4-once")
+    loop = loop_of(loaded, Policy("eqm", 2))
+    views: set = set()
+    for text in ("G des >= 0", "G (outside(user) -> F time(4))"):
+        steps = PackedSteps(loop, start, Automaton(parse(text)))
+        product.search(steps, parse(text))
+        views |= {steps.atoms_of(steps._states[i] & steps.view_mask) for i in range(steps.discovered())
+                  if steps.is_expanded(i)}
+        assert len(loop._turns) == len(views) < steps.expanded()      # one decision a view, shared
+    args = argparse.Namespace(engine="vector", asp_encoding="explicit", conventions="default", solver_timeout=None,
+                              planner="in-process", planner_timeout=60)
+    loops = Loops(loaded, args)
+    assert loops.of("eqm", 2, parse("G des >= 0")) is loops.of("eqm", 2, parse("G true"))
